@@ -1,0 +1,275 @@
+"""Every parameter of the Prevent-Jack controller, with the paper's baseline values (section 4).
+
+Each behavior has one small frozen dataclass; `ControllerParams` groups them. A preset is a JSON file
+with the same nesting, e.g. ``{"grid": {"n_phi": 3}, "evade": {"weight": 2.5}}``; keys not given keep
+their baseline value and unknown keys are refused (`ControllerParams.from_dict`, `load_preset`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def _require(condition: bool, owner: str, name: str, value: Any, allowed: str) -> None:
+    if not condition:
+        raise ValueError(f"{owner}.{name} must be {allowed}; got {value!r}")
+
+
+def _positive(owner: str, **values: float) -> None:
+    for name, value in values.items():
+        _require(isinstance(value, int | float) and math.isfinite(value) and value > 0, owner, name, value,
+                 "a finite number > 0")
+
+
+@dataclass(frozen=True)
+class GridParams:
+    """The context-map action grid and the upsampling of Algorithm 1.
+
+    n_v          n_v        [-]      speed samples, evenly spaced in [0, v_max]
+    n_phi        n_φ        [-]      steering samples, evenly spaced in [−φ_max, φ_max]; odd, so 0 is on the grid
+    v_max        v^max      [m/s]    top speed
+    phi_max      φ^max      [rad]    steering limit (50°)
+    n_v_int      n_v^int    [-]      upsampled speed resolution (20)
+    n_phi_int    n_φ^int    [-]      upsampled steering resolution (40)
+    """
+
+    n_v: int = 5
+    n_phi: int = 5
+    v_max: float = 4.0
+    phi_max: float = math.radians(50.0)
+    n_v_int: int = 20
+    n_phi_int: int = 40
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.n_v, int) and self.n_v >= 2, "GridParams", "n_v", self.n_v, "an integer >= 2")
+        _require(isinstance(self.n_phi, int) and self.n_phi >= 3 and self.n_phi % 2 == 1, "GridParams", "n_phi",
+                 self.n_phi, "an odd integer >= 3 (φ = 0 must be on the grid)")
+        _require(isinstance(self.n_v_int, int) and self.n_v_int >= 2, "GridParams", "n_v_int", self.n_v_int,
+                 "an integer >= 2")
+        _require(isinstance(self.n_phi_int, int) and self.n_phi_int >= 2, "GridParams", "n_phi_int",
+                 self.n_phi_int, "an integer >= 2")
+        _positive("GridParams", v_max=self.v_max)
+        _require(0 < self.phi_max < math.pi / 2, "GridParams", "phi_max", self.phi_max, "in (0, π/2) rad")
+
+    @property
+    def speeds(self) -> np.ndarray:
+        """V: (n_v,) speeds [m/s]."""
+        return np.linspace(0.0, self.v_max, self.n_v)
+
+    @property
+    def steerings(self) -> np.ndarray:
+        """Φ: (n_φ,) steering angles [rad]."""
+        return np.linspace(-self.phi_max, self.phi_max, self.n_phi)
+
+
+@dataclass(frozen=True)
+class GoalParams:
+    """Dubins goal attraction with pure pursuit + Stanley path following (paper 4.1, eq. 7-11).
+
+    lookahead_factor   f_C      [-]     lookahead distance l_C = f_C · l0
+    cross_track_gain   k_e      [-]     Stanley gain, eq. 10
+    replan_deviation   e_P^max  [m]     replan when the cross-track error exceeds this
+    sigma_phi          σ_φ      [rad]   width of the interest Gaussian in steering
+    sigma_v            σ_v      [m/s]   width of the interest Gaussian in speed
+    weight             w        [-]     weight in the interest sum
+    """
+
+    lookahead_factor: float = 0.2
+    cross_track_gain: float = 2.0
+    replan_deviation: float = 0.8
+    sigma_phi: float = 1.0
+    sigma_v: float = 2.0
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        _positive("GoalParams", lookahead_factor=self.lookahead_factor, replan_deviation=self.replan_deviation,
+                  sigma_phi=self.sigma_phi, sigma_v=self.sigma_v)
+        _require(self.cross_track_gain >= 0, "GoalParams", "cross_track_gain", self.cross_track_gain, ">= 0")
+        _require(self.weight >= 0, "GoalParams", "weight", self.weight, ">= 0")
+
+
+@dataclass(frozen=True)
+class JackknifeParams:
+    """Jackknife prevention (paper 4.2.1, eq. 3-4).
+
+    limit   δ^max  [rad]  largest allowed |δ_j|; the paper uses π/2, any value in (0, π] works
+    """
+
+    limit: float = math.pi / 2
+
+    def __post_init__(self) -> None:
+        _require(0 < self.limit <= math.pi, "JackknifeParams", "limit", self.limit, "in (0, π] rad")
+
+
+@dataclass(frozen=True)
+class StraightenParams:
+    """Straightening attraction (paper 4.2.2, eq. 12-13).
+
+    decay       0.2  [-]  joint weight j^−decay
+    normalize   bool      divide I_J by 2·Σ_j j^−decay so that it lies in [0, 1) (SPEC 4, item 3)
+    weight      w    [-]  weight in the interest sum
+    """
+
+    decay: float = 0.2
+    normalize: bool = True
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        _require(self.decay >= 0, "StraightenParams", "decay", self.decay, ">= 0")
+        _require(self.weight >= 0, "StraightenParams", "weight", self.weight, ">= 0")
+
+
+@dataclass(frozen=True)
+class CollisionParams:
+    """Collision prevention (paper 4.3.1).
+
+    lookahead     d_coll^LA  [m]  rollout length per action; danger counts footprints hit along it
+    sample_step   -          [m]  spacing of the rollout samples checked against the footprints
+    """
+
+    lookahead: float = 2.0
+    sample_step: float = 0.25
+
+    def __post_init__(self) -> None:
+        _positive("CollisionParams", lookahead=self.lookahead, sample_step=self.sample_step)
+
+
+@dataclass(frozen=True)
+class EvadeParams:
+    """Evade attraction (paper 4.3.2, eq. 14-15).
+
+    lookahead  d_evade^LA [m]  rollout length per action
+    band       d_evade^B  [m]  separation beyond which no penalty applies
+    exponent   E_c        [-]  steepness of the penalty
+    weight     w_evade    [-]  weight in the interest sum
+    """
+
+    lookahead: float = 8.0
+    band: float = 10.0
+    exponent: float = 4.0
+    weight: float = 2.0
+
+    def __post_init__(self) -> None:
+        _positive("EvadeParams", lookahead=self.lookahead, band=self.band, exponent=self.exponent)
+        _require(self.weight >= 0, "EvadeParams", "weight", self.weight, ">= 0")
+
+
+@dataclass(frozen=True)
+class ProgressParams:
+    """Progress attraction (paper 4.4, eq. 16).
+
+    period      N_prog        [steps]  standstill steps per increment
+    increment   Δ_{I_prog}    [-]      interest added per period
+    weight      w             [-]      weight in the interest sum
+    """
+
+    period: int = 15
+    increment: float = 0.15
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        _require(isinstance(self.period, int) and self.period >= 1, "ProgressParams", "period", self.period,
+                 "an integer >= 1")
+        _require(self.increment >= 0, "ProgressParams", "increment", self.increment, ">= 0")
+        _require(self.weight >= 0, "ProgressParams", "weight", self.weight, ">= 0")
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """All of Prevent-Jack's parameters.
+
+    dt                 Δ_t  [s]  control step (20 Hz)
+    danger_threshold   ε_D  [-]  an action is blocked where any danger map exceeds it (Algorithm 1)
+    """
+
+    dt: float = 0.05
+    danger_threshold: float = 0.1
+    grid: GridParams = field(default_factory=GridParams)
+    goal: GoalParams = field(default_factory=GoalParams)
+    jackknife: JackknifeParams = field(default_factory=JackknifeParams)
+    straighten: StraightenParams = field(default_factory=StraightenParams)
+    collision: CollisionParams = field(default_factory=CollisionParams)
+    evade: EvadeParams = field(default_factory=EvadeParams)
+    progress: ProgressParams = field(default_factory=ProgressParams)
+
+    def __post_init__(self) -> None:
+        _positive("ControllerParams", dt=self.dt)
+        _require(0 <= self.danger_threshold < 1, "ControllerParams", "danger_threshold", self.danger_threshold,
+                 "in [0, 1)")
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ControllerParams:
+        """Build from a nested dict; missing keys keep the baseline, unknown keys raise ValueError."""
+        return _from_dict(cls, data, "ControllerParams")
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def replace(self, path: str, value: Any) -> ControllerParams:
+        """A copy with one nested field changed, e.g. ``params.replace("evade.weight", 3.0)``."""
+        head, _, rest = path.partition(".")
+        if not rest:
+            return dataclasses.replace(self, **{head: value})
+        child = getattr(self, head)
+        return dataclasses.replace(self, **{head: dataclasses.replace(child, **{rest: value})})
+
+
+def _from_dict(cls, data: dict[str, Any], where: str):
+    if not isinstance(data, dict):
+        raise ValueError(f"{where} must be a mapping; got {type(data).__name__}")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in {where}; allowed: {sorted(fields)}")
+    kwargs = {}
+    for name, value in data.items():
+        default = fields[name].default_factory() if fields[name].default_factory is not dataclasses.MISSING \
+            else fields[name].default
+        if dataclasses.is_dataclass(default):
+            kwargs[name] = _from_dict(type(default), value, f"{where}.{name}")
+        elif isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ValueError(f"{where}.{name} must be true or false; got {value!r}")
+            kwargs[name] = value
+        elif isinstance(default, int):
+            if isinstance(value, bool) or not isinstance(value, int | float) or value != int(value):
+                raise ValueError(f"{where}.{name} must be an integer; got {value!r}")
+            kwargs[name] = int(value)
+        else:
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"{where}.{name} must be a number; got {value!r}")
+            kwargs[name] = float(value)
+    return cls(**kwargs)
+
+
+PRESET_DIR = Path(__file__).parent / "data" / "presets"
+
+
+def load_preset(name_or_path: str | Path) -> ControllerParams:
+    """Load controller parameters: "baseline", a preset name under pj_core/data/presets, or a JSON file."""
+    if str(name_or_path) == "baseline":
+        return ControllerParams()
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = PRESET_DIR / f"{name_or_path}.json"
+    if not path.is_file():
+        known = sorted(p.stem for p in PRESET_DIR.glob("*.json")) + ["baseline"]
+        raise ValueError(f"unknown preset {str(name_or_path)!r}: no file {path}; known presets: {known}")
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"preset file {path} is not valid JSON: {error}") from None
+    data.pop("description", None)
+    return ControllerParams.from_dict(data)
+
+
+def save_preset(params: ControllerParams, path: str | Path, description: str = "") -> None:
+    data = {"description": description, **params.to_dict()} if description else params.to_dict()
+    Path(path).write_text(json.dumps(data, indent=2) + "\n")

@@ -1,0 +1,41 @@
+"""`pj`: the testbed's command line.
+
+Each subcommand lives in its own module under `pj_mujoco.commands` with two functions,
+``register(subparsers)`` (cheap: argparse only) and ``run(args) -> int`` (imports what it needs), so
+`pj twin` never pays for importing MuJoCo or Rerun it does not use.
+
+Errors from bad input (ValueError, FileNotFoundError) are printed as one line, ``pj <cmd>: error: ...``,
+with exit status 2; anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMANDS = ("twin", "mjcf", "view")
+"""Subcommand modules, in the order `pj --help` lists them."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="pj", description="Prevent-Jack testbed: kinematic twin and MuJoCo physics.")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMANDS:
+        module = importlib.import_module(f"pj_mujoco.commands.{name}")
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except (ValueError, FileNotFoundError, PermissionError, NotADirectoryError) as error:
+        print(f"pj {args.command}: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
