@@ -1,0 +1,279 @@
+"""The Prevent-Jack controller: what each HAV observes -> the action (v0, φ) it executes (paper section 4).
+
+One `PreventJack` object decides for a whole fleet at once, with numpy arrays over HAVs and actions for
+speed, but each HAV's decision uses only what that HAV observes (paper 4, "Information"): its own
+articulation, its goal, and the others' rear-axle positions and footprint radii.
+
+A control step, per HAV (the numbered comments in `decide` follow it):
+  1. follow the Dubins path to the goal (plan on a new goal, replan past e_P^max): steering φ_C;
+  2. roll every grid action out: one step of the full kinematics for jackknifing, the truck's rear axle
+     over d_coll^LA and d_evade^LA for the collision behaviors;
+  3. build the six context maps;
+  4. merge them (Algorithm 1), upsample, take the argmax;
+  5. re-check the executed action against both danger behaviors (upsampling can lift an action that
+     lies between blocked grid points); if it fails, take the best unblocked grid action (SPEC 4).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pj_core import kinematics
+from pj_core.behaviors.collision import collision_danger
+from pj_core.behaviors.evade import evade_interest
+from pj_core.behaviors.goal import goal_interest
+from pj_core.behaviors.jackknife import articulation_step_bound, can_reach_limit, jackknife_danger
+from pj_core.behaviors.progress import progress_interest
+from pj_core.behaviors.straighten import straighten_interest
+from pj_core.context_map import ActionGrid, Upsampler, argmax_prefer_fast, merge
+from pj_core.dubins import plan
+from pj_core.params import ControllerParams
+from pj_core.path_follow import PathFollower
+from pj_core.vehicle import MAX_TRAILERS, HAVGeometry, articulation
+from pj_core.world import World
+
+MAP_NAMES = ("goal", "straighten", "evade", "progress", "jackknife", "collision")
+"""Context maps in `Decision.maps`, interest maps first, then danger maps."""
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the fleet's HAVs observe at one control step (arrays over the H HAVs of the fleet).
+
+    rear_axle   (H, 2)        truck rear axles (x1, y1) [m], any image on a torus
+    headings    (H, N_max+1)  segment headings Θ0..ΘN [rad]; slots beyond a HAV's trailers are ignored
+    goals       (H, 3)        goal pose (x, y, Θ) of each HAV's rear axle [m, rad]
+    goal_index  (H,) int      which goal this is; a change makes the HAV plan a new path
+    active      (H,) bool     HAVs that still drive; the others stand (arrived) and are only obstacles
+    """
+
+    rear_axle: np.ndarray
+    headings: np.ndarray
+    goals: np.ndarray
+    goal_index: np.ndarray
+    active: np.ndarray
+
+
+@dataclass
+class Decision:
+    """The controller's output for one step, and what it based it on.
+
+    speed, steering   (H,) the executed action (v0 [m/s], φ [rad]); (0, 0) for inactive HAVs
+    blocked           (H, n_v, n_φ) the block mask B
+    moving_blocked    (H,) every grid action with v > 0 is blocked (the deadlock condition)
+    replanned         (H,) a new Dubins path was planned this step (new goal or e_P > e_P^max)
+    rechecked_failed  (H,) the upsampled action failed the danger re-check; the best grid action ran
+    cross_track_error, heading_error  (H,) signed e_P [m] and e_H [rad] of the path follower
+    maps              name -> (H, n_v, n_φ), the six context maps (only with `with_maps=True`)
+    """
+
+    speed: np.ndarray
+    steering: np.ndarray
+    blocked: np.ndarray
+    moving_blocked: np.ndarray
+    replanned: np.ndarray
+    rechecked_failed: np.ndarray
+    cross_track_error: np.ndarray
+    heading_error: np.ndarray
+    maps: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def pad_lengths(geometries: Sequence[HAVGeometry], fill: float = 1.0):
+    """(H, MAX_TRAILERS+1) wheelbases with `fill` in unused slots, and the (H, MAX_TRAILERS) joint mask."""
+    lengths = np.full((len(geometries), MAX_TRAILERS + 1), fill)
+    valid = np.zeros((len(geometries), MAX_TRAILERS), dtype=bool)
+    for i, geometry in enumerate(geometries):
+        lengths[i, : len(geometry.lengths)] = geometry.lengths
+        valid[i, : geometry.n_trailers] = True
+    return lengths, valid
+
+
+class PreventJack:
+    """Prevent-Jack for a fleet of HAVs.
+
+    geometries: the HAVs' wheelbases; params: all controller parameters; world: plane or torus.
+    State kept per HAV between steps: its Dubins path and follower, its standstill count n_standstill.
+    """
+
+    def __init__(self, geometries: Sequence[HAVGeometry], params: ControllerParams | None = None,
+                 world: World | None = None):
+        if not geometries:
+            raise ValueError("PreventJack needs at least one HAV geometry")
+        self.geometries = tuple(geometries)
+        self.params = params or ControllerParams()
+        self.world = world or World()
+        self.grid = ActionGrid(self.params.grid)
+        self.upsampler = Upsampler(self.grid)
+        self.n_segments = 1 + max(g.n_trailers for g in self.geometries)
+        lengths, valid = pad_lengths(self.geometries)
+        self.lengths = lengths[:, : self.n_segments]
+        self.valid = valid[:, : self.n_segments - 1]
+        self.radii = np.array([g.collision_radius for g in self.geometries])
+        self.action_speed, self.action_steering = self.grid.flat_actions()
+        self.step_bound = articulation_step_bound(self.lengths, self.params.grid.v_max,
+                                                  self.params.grid.phi_max, self.params.dt)
+        collision = self.params.collision
+        n_samples = max(1, int(np.ceil(collision.lookahead / collision.sample_step)))
+        self.collision_distances = np.linspace(collision.lookahead / n_samples, collision.lookahead, n_samples)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget paths, goals and standstill counts (a new run)."""
+        n = len(self.geometries)
+        self.followers: list[PathFollower | None] = [None] * n
+        self.planned_goal = np.full(n, -1)
+        self.standstill_steps = np.zeros(n, dtype=int)
+        self.last_speed: np.ndarray | None = None
+        self.initial_path_lengths: list[dict[int, float]] = [{} for _ in range(n)]
+        """Length [m] of the first Dubins path planned to each goal index, per HAV (path deviation)."""
+
+    # -- 1. path following -------------------------------------------------------------------------
+    def _plan(self, i: int, rear_axle, heading: float, goal, goal_index: int) -> None:
+        goal_image = rear_axle + self.world.displacement(rear_axle, goal[:2])
+        path = plan((rear_axle[0], rear_axle[1], heading), (goal_image[0], goal_image[1], goal[2]),
+                    self.geometries[i].min_turning_radius)
+        grid = self.params.grid
+        self.followers[i] = PathFollower(path, self.geometries[i].truck_wheelbase, self.params.goal,
+                                         grid.v_max, grid.phi_max)
+        self.planned_goal[i] = goal_index
+        self.initial_path_lengths[i].setdefault(goal_index, path.length)
+
+    def _follow(self, obs: Observation, index):
+        """φ_C per HAV (eq. 9-11), planning and replanning as needed."""
+        n = len(self.geometries)
+        target = np.zeros(n)
+        cross_track, heading_error = np.zeros(n), np.zeros(n)
+        replanned = np.zeros(n, dtype=bool)
+        for i in index:
+            rear_axle, heading = obs.rear_axle[i], float(obs.headings[i, 0])
+            if self.followers[i] is None or self.planned_goal[i] != obs.goal_index[i]:
+                self._plan(i, rear_axle, heading, obs.goals[i], int(obs.goal_index[i]))
+                replanned[i] = True
+            follower = self.followers[i]
+            result = follower.update(follower.localize(self.world, rear_axle), heading)
+            if result.needs_replan:
+                self._plan(i, rear_axle, heading, obs.goals[i], int(obs.goal_index[i]))
+                replanned[i] = True
+                follower = self.followers[i]
+                result = follower.update(follower.localize(self.world, rear_axle), heading)
+            target[i] = result.steering
+            cross_track[i], heading_error[i] = result.cross_track_error, result.heading_error
+        return target, cross_track, heading_error, replanned
+
+    # -- 2. rollouts --------------------------------------------------------------------------------
+    def _jackknife_danger(self, obs: Observation, index, speed, steering):
+        """(len(index), A) danger of actions (speed, steering) of shape (A,) or (len(index), A)."""
+        limit = self.params.jackknife.limit
+        headings = obs.headings[index, : self.n_segments]
+        danger = np.zeros((len(index), np.shape(speed)[-1]))
+        near = can_reach_limit(articulation(headings), self.valid[index], self.step_bound[index], limit)
+        if near.any():
+            rows = np.flatnonzero(near)
+            sub = index[rows]
+            speed_rows = np.broadcast_to(speed, danger.shape)[rows]
+            steering_rows = np.broadcast_to(steering, danger.shape)[rows]
+            _, after = kinematics.step(
+                obs.rear_axle[sub][:, None, :], headings[rows][:, None, :], self.lengths[sub][:, None, :],
+                speed_rows, steering_rows, self.params.dt,
+            )
+            danger[rows] = jackknife_danger(after, self.valid[sub], limit)
+        return danger
+
+    def _arc_endpoints(self, obs: Observation, index, steering, distances):
+        """Rear-axle samples (len(index), S, K, 2) along arcs of `steering` (S,) or (len(index), S)."""
+        curvature = np.tan(steering) / self.lengths[index, :1]
+        return kinematics.arc_samples(obs.rear_axle[index][:, None, :], obs.headings[index, :1], curvature,
+                                      distances)
+
+    # -- the whole step -----------------------------------------------------------------------------
+    def decide(self, obs: Observation, with_maps: bool = False) -> Decision:
+        """The action every active HAV executes next (Algorithm 1 with the re-check of SPEC 4)."""
+        params, grid = self.params, self.grid
+        n = len(self.geometries)
+        n_v, n_phi = grid.shape
+        index = np.flatnonzero(obs.active)
+        if self.last_speed is not None:
+            self.standstill_steps = np.where(self.last_speed == 0, self.standstill_steps + 1, 0)
+
+        # 1. Dubins goal attraction: the path follower's steering.
+        target, cross_track, heading_error, replanned = self._follow(obs, index)
+
+        # 2. Rollouts. Collision rollouts are in distance, so every v > 0 action with the same φ takes
+        #    the same path: roll out the n_φ steering values and share them across speeds.
+        jack = self._jackknife_danger(obs, index, self.action_speed, self.action_steering)
+        collision_path = self._arc_endpoints(obs, index, grid.steerings[None, :], self.collision_distances)
+        evade_end = self._arc_endpoints(obs, index, grid.steerings[None, :], [params.evade.lookahead])[:, :, 0]
+        positions, radii, world = obs.rear_axle, self.radii, self.world
+
+        # 3. Context maps, (len(index), n_v, n_φ) each.
+        def per_speed(phi_values):  # (k, n_φ) -> (k, n_v, n_φ), rows with v > 0 only
+            return np.broadcast_to(phi_values[:, None, :], (len(index), n_v, n_phi)).copy()
+
+        standing = ~(grid.speeds > 0)  # a v = 0 action stays put: never blocked, evaluated where it is
+        collision = per_speed(collision_danger(collision_path, index, positions, radii, world))
+        collision[:, standing, :] = 0.0
+        evade = per_speed(evade_interest(evade_end, index, positions, radii, world, params.evade))
+        evade[:, standing, :] = evade_interest(positions[index][:, None, :], index, positions, radii, world,
+                                               params.evade)[:, :, None]
+        current_articulation = articulation(obs.headings[index, : self.n_segments])
+        maps = {
+            "goal": goal_interest(target[index], grid.speeds, grid.steerings, params.grid.v_max, params.goal),
+            "straighten": straighten_interest(current_articulation, self.valid[index], n_v, grid.steerings,
+                                              params.straighten),
+            "evade": evade,
+            "progress": progress_interest(self.standstill_steps[index], grid.speeds, n_phi, params.progress),
+            "jackknife": jack.reshape(len(index), n_v, n_phi),
+            "collision": collision,
+        }
+        weights = (params.goal.weight, params.straighten.weight, params.evade.weight, params.progress.weight)
+
+        # 4. Merge and select (Algorithm 1).
+        blocked, filtered = merge([maps["jackknife"], maps["collision"]],
+                                  [maps["goal"], maps["straighten"], maps["evade"], maps["progress"]],
+                                  weights, params.danger_threshold)
+        p, q = argmax_prefer_fast(self.upsampler(filtered))
+        speed = grid.fine_speeds[p]
+        steering = grid.fine_steerings[q]
+        all_blocked = blocked.reshape(len(index), -1).all(axis=1)
+
+        # 5. Re-check the executed action; fall back to the best unblocked grid action.
+        failed = self._fails_danger(obs, index, speed, steering)
+        if failed.any():
+            best_m, best_n = argmax_prefer_fast(np.where(blocked, -np.inf, filtered))
+            speed = np.where(failed, grid.speeds[best_m], speed)
+            steering = np.where(failed, grid.steerings[best_n], steering)
+        speed = np.where(all_blocked, 0.0, speed)
+        steering = np.where(all_blocked, 0.0, steering)
+
+        out_speed, out_steering = np.zeros(n), np.zeros(n)
+        out_speed[index], out_steering[index] = speed, steering
+        out_blocked = np.zeros((n, n_v, n_phi), dtype=bool)
+        out_blocked[index] = blocked
+        out_failed = np.zeros(n, dtype=bool)
+        out_failed[index] = failed
+        self.last_speed = out_speed
+        decision = Decision(
+            speed=out_speed, steering=out_steering, blocked=out_blocked,
+            moving_blocked=out_blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active,
+            replanned=replanned, rechecked_failed=out_failed,
+            cross_track_error=cross_track, heading_error=heading_error,
+        )
+        if with_maps:
+            for name, values in maps.items():
+                full = np.zeros((n, n_v, n_phi))
+                full[index] = values
+                decision.maps[name] = full
+        return decision
+
+    def _fails_danger(self, obs: Observation, index, speed, steering):
+        """(len(index),) True where the action (speed, steering) per HAV would be blocked."""
+        jack = self._jackknife_danger(obs, index, speed[:, None], steering[:, None])[:, 0]
+        path = self._arc_endpoints(obs, index, steering[:, None], self.collision_distances)
+        hits = collision_danger(path, index, obs.rear_axle, self.radii, self.world)[:, 0]
+        hits = np.where(speed > 0, hits, 0.0)
+        threshold = self.params.danger_threshold
+        return (jack > threshold) | (hits > threshold)
+
