@@ -18,6 +18,7 @@ steering Φ[n].
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
@@ -35,11 +36,11 @@ class ActionGrid:
 
     params: GridParams
 
-    @property
+    @cached_property
     def speeds(self) -> np.ndarray:
         return self.params.speeds
 
-    @property
+    @cached_property
     def steerings(self) -> np.ndarray:
         return self.params.steerings
 
@@ -47,11 +48,11 @@ class ActionGrid:
     def shape(self) -> tuple[int, int]:
         return self.params.n_v, self.params.n_phi
 
-    @property
+    @cached_property
     def fine_speeds(self) -> np.ndarray:
         return np.linspace(0.0, self.params.v_max, self.params.n_v_int)
 
-    @property
+    @cached_property
     def fine_steerings(self) -> np.ndarray:
         return np.linspace(-self.params.phi_max, self.params.phi_max, self.params.n_phi_int)
 

@@ -154,7 +154,9 @@ class PreventJack:
                 replanned[i] = True
             follower = self.followers[i]
             result = follower.update(follower.localize(self.world, rear_axle), heading)
-            if result.needs_replan:
+            # Replan past e_P^max (paper 4.1), and when the HAV has driven past the path's end without
+            # arriving: the follower would otherwise follow the goal heading's straight extension forever.
+            if result.needs_replan or result.arc_length > follower.path.length:
                 self._plan(i, rear_axle, heading, obs.goals[i], int(obs.goal_index[i]))
                 replanned[i] = True
                 follower = self.followers[i]

@@ -1,0 +1,82 @@
+"""`pj twin`: run one scenario in the kinematic twin and summarize it.
+
+    pj twin --havs 5 --density 0.12 --world torus --seed 7 --max-steps 10000
+    pj twin --scenario FILE.json [--json] [--trace trace.parquet]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("twin", help="run one scenario in the kinematic twin",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    source = parser.add_argument_group("scenario (random unless --scenario is given)")
+    source.add_argument("--scenario", help="a scenario JSON file (or a shipped scenario name)")
+    source.add_argument("--havs", type=int, default=5, help="number of HAVs N_H (default 5)")
+    source.add_argument("--density", type=float, default=0.12, help="density ρ in (0, 1) (default 0.12)")
+    source.add_argument("--world", choices=("torus", "plane"), default="torus", help="world (default torus)")
+    source.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
+    run = parser.add_argument_group("run")
+    run.add_argument("--max-steps", type=int, default=10_000, help="step cap, livelock beyond (default 10000)")
+    run.add_argument("--params", default="baseline", help="controller preset name or JSON file (default baseline)")
+    run.add_argument("--arrival-distance", type=float, default=1.0, help="arrival tolerance [m] (default 1.0)")
+    run.add_argument("--arrival-heading", type=float, default=15.0, help="arrival tolerance [deg] (default 15)")
+    out = parser.add_argument_group("output")
+    out.add_argument("--json", action="store_true", help="print the summary as JSON")
+    out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
+    parser.set_defaults(run=run_command)
+
+
+def load_scenario_arg(args):
+    """The scenario named by --scenario, or a random one from --havs/--density/--world/--seed."""
+    from pj_core.scenario import load_scenario, random_scenario
+
+    if args.scenario:
+        return load_scenario(args.scenario)
+    return random_scenario(args.havs, args.density, world=args.world, seed=args.seed)
+
+
+def run_command(args) -> int:
+    from pj_core.params import load_preset
+    from pj_core.twin import RunParams, Twin
+
+    scenario = load_scenario_arg(args)
+    params = load_preset(args.params)
+    run = RunParams(max_steps=args.max_steps, arrival_distance=args.arrival_distance,
+                    arrival_heading=math.radians(args.arrival_heading))
+    result = Twin(scenario, params, run).run()
+    if args.trace:
+        result.trace.to_parquet(args.trace, index=False)
+    if args.json:
+        print(json.dumps(result.summary, indent=2))
+    else:
+        print(format_summary(result.summary))
+        if args.trace:
+            print(f"trace: {args.trace} ({len(result.trace)} rows)")
+    return 0
+
+
+def format_summary(summary: dict) -> str:
+    """A few readable lines and a per-HAV table."""
+    world = summary["world"]
+    size = f"{world['size']:.1f} m" if world["size"] else "unbounded"
+    lines = [
+        f"outcome   {summary['outcome']} after {summary['steps']} steps ({summary['sim_time_s']:.1f} s simulated, "
+        f"{summary['real_time_factor']:.0f}x real time)",
+        f"world     {world['kind']}, {size}",
+        f"safety    {summary['jackknife_events']} jackknife, {summary['collision_events']} footprint and "
+        f"{summary['chain_collision_events']} chain collisions",
+        f"controller {summary['replans']} replans, {summary['recheck_fallbacks']} re-check fallbacks",
+        "",
+        f"{'hav':>3} {'trailers':>8} {'d_i [m]':>8} {'reached':>7} {'avg v [m/s]':>11} {'path dev':>8}",
+    ]
+    for i, hav in enumerate(summary["havs"]):
+        speed = "-" if hav["avg_speed"] is None else f"{hav['avg_speed']:.2f}"
+        deviation = "-" if hav["path_deviation"] is None else f"{hav['path_deviation']:.3f}"
+        lines.append(f"{i:>3} {len(hav['lengths']) - 1:>8} {hav['radius']:>8.1f} {hav['reached']:>7} {speed:>11} "
+                     f"{deviation:>8}")
+    return "\n".join(lines)
