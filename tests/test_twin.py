@@ -14,8 +14,8 @@ from pj_core.vehicle import HAVGeometry
 from pj_core.world import World
 
 
-def single(start, goal, lengths=(4.0, 5.0, 5.0), world=World()):
-    return Scenario(world=world, havs=(HAVTask(HAVGeometry(lengths), start, (goal,)),))
+def single(start, goal, lengths=(4.0, 5.0, 5.0)):
+    return Scenario(world=World(), havs=(HAVTask(HAVGeometry(lengths), start, (goal,)),))
 
 
 def test_a_single_hav_reaches_a_goal_in_front_of_it():
