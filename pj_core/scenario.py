@@ -363,6 +363,25 @@ def random_scenario(
 
     rng = np.random.default_rng(seed)
     geometries = [random_hav_geometry(rng) for _ in range(n_havs)]
+    name = f"random-{world}-n{n_havs}-rho{density:g}-seed{seed}"
+    return place_fleet(geometries, density, world, rng, n_goals, name=name, seed=int(seed),
+                       max_tries=max_tries, max_restarts=max_restarts)
+
+
+def place_fleet(
+    geometries: Sequence[HAVGeometry],
+    density: float,
+    world: str,
+    rng: np.random.Generator,
+    n_goals: int = 2,
+    *,
+    name: str = "",
+    seed: int | None = None,
+    max_tries: int = 10_000,
+    max_restarts: int = 20,
+) -> Scenario:
+    """Starts and goal sets for given HAVs at density ρ, drawn as in `random_scenario`."""
+    _check_density(density)
     radii = np.array([geometry.collision_radius for geometry in geometries])
     the_world = World(world, size=torus_size(radii, density))
     sample = dict(rng=rng, world=the_world, radii=radii, max_tries=max_tries, max_restarts=max_restarts)
@@ -377,8 +396,7 @@ def random_scenario(
         )
         for i, geometry in enumerate(geometries)
     )
-    name = f"random-{world}-n{n_havs}-rho{density:g}-seed{seed}"
-    return Scenario(world=the_world, havs=havs, name=name, seed=int(seed))
+    return Scenario(world=the_world, havs=havs, name=name, seed=seed)
 
 
 def _sample_poses(

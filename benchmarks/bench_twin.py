@@ -1,0 +1,68 @@
+"""Real-time factor of the kinematic twin (simulated s / wall s, one core), issue 2.
+
+    .venv/bin/python benchmarks/bench_twin.py [--steps 600] [--sizes 1,2,5,10,20] [--profile]
+
+Each fleet is N_H HAVs with 8 trailers each (l0 = 6 m, lj = 5 m, d_i = 40 m), placed at random on a
+torus of density ρ = 0.12 with the scenario sampler, driving to their first goals. The paper's Python
+simulator ran at 1.95x real time; the issue asks for at least 100x with 10 HAVs. `--profile` adds
+where the time goes (cProfile, cumulative time per part of the control step).
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import time
+
+import numpy as np
+
+from pj_core.scenario import Scenario, place_fleet
+from pj_core.twin import RunParams, Twin
+from pj_core.vehicle import HAVGeometry
+
+EIGHT_TRAILERS = HAVGeometry((6.0,) + (5.0,) * 8)
+
+
+def fleet(n: int, seed: int = 0) -> Scenario:
+    """N_H eight-trailer HAVs at random non-overlapping poses (ρ = 0.12, torus)."""
+    return place_fleet([EIGHT_TRAILERS] * n, 0.12, "torus", np.random.default_rng(seed), name=f"bench-{n}")
+
+
+def measure(n: int, steps: int) -> dict:
+    twin = Twin(fleet(n), run=RunParams(max_steps=steps))
+    started = time.perf_counter()
+    result = twin.run()
+    wall = time.perf_counter() - started
+    simulated = result.summary["steps"] * twin.params.dt
+    return {"havs": n, "steps": result.summary["steps"], "wall_s": wall, "rtf": simulated / wall,
+            "ms_per_step": 1e3 * wall / result.summary["steps"]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=600)
+    parser.add_argument("--sizes", default="1,2,5,10,20")
+    parser.add_argument("--profile", action="store_true")
+    args = parser.parse_args()
+    sizes = [int(s) for s in args.sizes.split(",")]
+    print(f"{'HAVs':>5} {'steps':>6} {'ms/step':>8} {'real-time factor':>17}")
+    for n in sizes:
+        row = measure(n, args.steps)
+        print(f"{row['havs']:>5} {row['steps']:>6} {row['ms_per_step']:>8.3f} {row['rtf']:>16.0f}x")
+    if args.profile:
+        n = 10 if 10 in sizes else sizes[-1]
+        twin = Twin(fleet(n), run=RunParams(max_steps=args.steps))
+        profiler = cProfile.Profile()
+        profiler.enable()
+        twin.run()
+        profiler.disable()
+        print(f"\nwhere the time goes, {n} HAVs (cumulative s):")
+        pstats.Stats(profiler).sort_stats("cumulative").print_stats(
+            r"(decide|_follow|update|localize|_jackknife_danger|_arc_endpoints|collision_danger|evade_interest"
+            r"|goal_interest|straighten_interest|progress_interest|merge|__call__|argmax|_fails_danger|"
+            r"kinematics.py:\d+\(step\)|overlapping_pairs|record)")
+
+
+if __name__ == "__main__":
+    main()
