@@ -23,7 +23,7 @@ import numpy as np
 
 from pj_core import kinematics
 from pj_core.behaviors.collision import collision_danger
-from pj_core.behaviors.evade import evade_interest
+from pj_core.behaviors.evade import evade_interest, separation_penalty
 from pj_core.behaviors.goal import goal_interest
 from pj_core.behaviors.jackknife import articulation_step_bound, can_reach_limit, jackknife_danger
 from pj_core.behaviors.progress import progress_interest
@@ -118,6 +118,12 @@ class PreventJack:
         collision = self.params.collision
         n_samples = max(1, int(np.ceil(collision.lookahead / collision.sample_step)))
         self.collision_distances = np.linspace(collision.lookahead / n_samples, collision.lookahead, n_samples)
+        # Every rollout of a v > 0 action is an arc of the truck's rear axle fixed in the truck's frame:
+        # compute the samples once per HAV and steering, (H, n_φ, K + 1, 2), and only rotate and shift them
+        # each step. Samples 0..K-1 serve collision prevention, sample K (at d_evade^LA) evade attraction.
+        distances = np.append(self.collision_distances, self.params.evade.lookahead)
+        curvature = np.tan(self.grid.steerings)[None, :] / self.lengths[:, :1]
+        self.local_rollouts = kinematics.arc_samples(np.zeros(2), 0.0, curvature, distances)
         self.reset()
 
     def reset(self) -> None:
@@ -147,17 +153,19 @@ class PreventJack:
         target = np.zeros(n)
         cross_track, heading_error = np.zeros(n), np.zeros(n)
         replanned = np.zeros(n, dtype=bool)
-        for i in index:
-            rear_axle, heading = obs.rear_axle[i], float(obs.headings[i, 0])
-            if self.followers[i] is None or self.planned_goal[i] != obs.goal_index[i]:
-                self._plan(i, rear_axle, heading, obs.goals[i], int(obs.goal_index[i]))
+        positions, headings = obs.rear_axle.tolist(), obs.headings[:, 0].tolist()
+        goal_index = obs.goal_index.tolist()
+        for i in index.tolist():
+            rear_axle, heading = positions[i], headings[i]
+            if self.followers[i] is None or self.planned_goal[i] != goal_index[i]:
+                self._plan(i, obs.rear_axle[i], heading, obs.goals[i], goal_index[i])
                 replanned[i] = True
             follower = self.followers[i]
             result = follower.update(follower.localize(self.world, rear_axle), heading)
             # Replan past e_P^max (paper 4.1), and when the HAV has driven past the path's end without
             # arriving: the follower would otherwise follow the goal heading's straight extension forever.
             if result.needs_replan or result.arc_length > follower.path.length:
-                self._plan(i, rear_axle, heading, obs.goals[i], int(obs.goal_index[i]))
+                self._plan(i, obs.rear_axle[i], heading, obs.goals[i], goal_index[i])
                 replanned[i] = True
                 follower = self.followers[i]
                 result = follower.update(follower.localize(self.world, rear_axle), heading)
@@ -184,11 +192,14 @@ class PreventJack:
             danger[rows] = jackknife_danger(after, self.valid[sub], limit)
         return danger
 
-    def _arc_endpoints(self, obs: Observation, index, steering, distances):
-        """Rear-axle samples (len(index), S, K, 2) along arcs of `steering` (S,) or (len(index), S)."""
-        curvature = np.tan(steering) / self.lengths[index, :1]
-        return kinematics.arc_samples(obs.rear_axle[index][:, None, :], obs.headings[index, :1], curvature,
-                                      distances)
+    def _rollouts(self, obs: Observation, index):
+        """World-frame rollout samples (len(index), n_φ, K + 1, 2) of the grid steerings."""
+        heading = obs.headings[index, 0]
+        cos, sin = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
+        local = self.local_rollouts[index]
+        x = obs.rear_axle[index, 0][:, None, None] + cos * local[..., 0] - sin * local[..., 1]
+        y = obs.rear_axle[index, 1][:, None, None] + sin * local[..., 0] + cos * local[..., 1]
+        return np.stack([x, y], axis=-1)
 
     # -- the whole step -----------------------------------------------------------------------------
     def decide(self, obs: Observation, with_maps: bool = False) -> Decision:
@@ -203,23 +214,30 @@ class PreventJack:
         # 1. Dubins goal attraction: the path follower's steering.
         target, cross_track, heading_error, replanned = self._follow(obs, index)
 
-        # 2. Rollouts. Collision rollouts are in distance, so every v > 0 action with the same φ takes
-        #    the same path: roll out the n_φ steering values and share them across speeds.
+        # 2. Rollouts. They are in distance, so every v > 0 action with the same φ takes the same path:
+        #    roll out the n_φ steering values and share them across speeds. A rollout stays within its
+        #    lookahead of the rear axle, so neighbours further away than d_i + d_h + lookahead cannot enter
+        #    a map: when no HAV has one that close, the rollout is skipped and the map is exact anyway.
         jack = self._jackknife_danger(obs, index, self.action_speed, self.action_steering)
-        collision_path = self._arc_endpoints(obs, index, grid.steerings[None, :], self.collision_distances)
-        evade_end = self._arc_endpoints(obs, index, grid.steerings[None, :], [params.evade.lookahead])[:, :, 0]
         positions, radii, world = obs.rear_axle, self.radii, self.world
+        gap = self._gaps(obs, index)  # (k, H) current separations g = ‖p_i − p_h‖ − d_{i,h}, inf to oneself
+        may_collide = bool((gap <= params.collision.lookahead).any())
+        may_evade = bool((gap < params.evade.band + params.evade.lookahead).any())
+        samples = self._rollouts(obs, index) if (may_collide or may_evade) else None
+        K = len(self.collision_distances)
 
-        # 3. Context maps, (len(index), n_v, n_φ) each.
-        def per_speed(phi_values):  # (k, n_φ) -> (k, n_v, n_φ), rows with v > 0 only
-            return np.broadcast_to(phi_values[:, None, :], (len(index), n_v, n_phi)).copy()
-
-        standing = ~(grid.speeds > 0)  # a v = 0 action stays put: never blocked, evaluated where it is
-        collision = per_speed(collision_danger(collision_path, index, positions, radii, world))
-        collision[:, standing, :] = 0.0
-        evade = per_speed(evade_interest(evade_end, index, positions, radii, world, params.evade))
-        evade[:, standing, :] = evade_interest(positions[index][:, None, :], index, positions, radii, world,
-                                               params.evade)[:, :, None]
+        # 3. Context maps, (len(index), n_v, n_φ) each. A v = 0 action stays put: it is never blocked and
+        #    its evade interest is that of the current position.
+        moving = grid.speeds > 0
+        collision = np.zeros((len(index), n_v, n_phi))
+        if may_collide:
+            collision[:, moving, :] = collision_danger(samples[:, :, :K], index, positions, radii, world)[:, None, :]
+        evade = np.ones((len(index), n_v, n_phi))
+        if may_evade:
+            evade[:, moving, :] = evade_interest(samples[:, :, K], index, positions, radii, world,
+                                                 params.evade)[:, None, :]
+            standing_penalty = separation_penalty(gap, params.evade).sum(axis=-1)
+            evade[:, ~moving, :] = np.maximum(0.0, 1.0 - standing_penalty)[:, None, None]
         current_articulation = articulation(obs.headings[index, : self.n_segments])
         maps = {
             "goal": goal_interest(target[index], grid.speeds, grid.steerings, params.grid.v_max, params.goal),
@@ -242,7 +260,7 @@ class PreventJack:
         all_blocked = blocked.reshape(len(index), -1).all(axis=1)
 
         # 5. Re-check the executed action; fall back to the best unblocked grid action.
-        failed = self._fails_danger(obs, index, speed, steering)
+        failed = self._fails_danger(obs, index, speed, steering, may_collide)
         if failed.any():
             best_m, best_n = argmax_prefer_fast(np.where(blocked, -np.inf, filtered))
             speed = np.where(failed, grid.speeds[best_m], speed)
@@ -270,12 +288,21 @@ class PreventJack:
                 decision.maps[name] = full
         return decision
 
-    def _fails_danger(self, obs: Observation, index, speed, steering):
-        """(len(index),) True where the action (speed, steering) per HAV would be blocked."""
-        jack = self._jackknife_danger(obs, index, speed[:, None], steering[:, None])[:, 0]
-        path = self._arc_endpoints(obs, index, steering[:, None], self.collision_distances)
-        hits = collision_danger(path, index, obs.rear_axle, self.radii, self.world)[:, 0]
-        hits = np.where(speed > 0, hits, 0.0)
-        threshold = self.params.danger_threshold
-        return (jack > threshold) | (hits > threshold)
+    def _gaps(self, obs: Observation, index):
+        """(len(index), H) separations g = ‖p_i − p_h‖ − (d_i + d_h) [m] of HAVs `index` to all; inf to oneself."""
+        offsets = self.world.displacement(obs.rear_axle[index][:, None, :], obs.rear_axle[None, :, :])
+        gap = np.hypot(offsets[..., 0], offsets[..., 1]) - (self.radii[index][:, None] + self.radii[None, :])
+        gap[np.arange(len(index)), index] = np.inf
+        return gap
 
+    def _fails_danger(self, obs: Observation, index, speed, steering, may_collide: bool):
+        """(len(index),) True where the action (speed, steering) per HAV would be blocked."""
+        threshold = self.params.danger_threshold
+        failed = self._jackknife_danger(obs, index, speed[:, None], steering[:, None])[:, 0] > threshold
+        if may_collide:
+            curvature = np.tan(steering) / self.lengths[index, 0]
+            path = kinematics.arc_samples(obs.rear_axle[index], obs.headings[index, 0], curvature,
+                                          self.collision_distances)
+            hits = collision_danger(path[:, None], index, obs.rear_axle, self.radii, self.world)[:, 0]
+            failed |= (speed > 0) & (hits > threshold)
+        return failed

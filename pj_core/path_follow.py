@@ -139,14 +139,19 @@ class PathFollower:
         self.index = int(index)
         self._nearest_xy = (self._x_list[self.index], self._y_list[self.index])
 
-    def localize(self, world, rear_axle_xy) -> np.ndarray:
-        """The image of a (possibly wrapped) position closest to the last nearest point: (2,) [m].
+    def localize(self, world, rear_axle_xy) -> tuple[float, float]:
+        """The image of a (possibly wrapped) position closest to the last nearest point: (x, y) [m].
 
         On a torus the path is planned in one unwrapped frame; a controller calls
         ``follower.update(follower.localize(world, p), heading)``. On the plane it returns p.
         """
-        reference = np.asarray(self._nearest_xy)
-        return reference + world.displacement(reference, rear_axle_xy)
+        x, y = float(rear_axle_xy[0]), float(rear_axle_xy[1])
+        if not world.is_torus:
+            return x, y
+        size = world.size
+        x_ref, y_ref = self._nearest_xy
+        dx, dy = x - x_ref, y - y_ref
+        return x_ref + dx - size * round(dx / size), y_ref + dy - size * round(dy / size)
 
     def pose_at(self, s: float) -> Pose:
         """The path pose at arc length s [m]; before 0 and beyond the end on straight extensions."""

@@ -11,7 +11,8 @@ stays an obstacle. When all HAVs have arrived, all get their next goal. A run en
     livelock  the step cap was reached
 
 The trace (`RunResult.trace`) has one row per (step, HAV), the state before the step and the command
-executed from it; the last step's row holds the final state with NaN commands.
+executed from it; the last step's row holds the final state with NaN commands. It is a dict of equal-length
+numpy columns (pj_core stays numpy/scipy only): ``pandas.DataFrame(result.trace)`` makes it a table.
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import pandas as pd
 
 from pj_core import kinematics, metrics
 from pj_core.controller import Decision, Observation, PreventJack
@@ -58,7 +58,7 @@ class RunResult:
     """Outcome, summary (the JSON contract of `pj twin --json`) and trace of one run."""
 
     summary: dict[str, Any]
-    trace: pd.DataFrame
+    trace: dict[str, np.ndarray]
     events: list[dict[str, Any]] = field(default_factory=list)
 
     @property
@@ -241,7 +241,7 @@ class _TraceLog:
         self.arrived[k] = arrived
         self.rows += 1
 
-    def frame(self, world, n_segments, dt: float) -> pd.DataFrame:
+    def frame(self, world, n_segments, dt: float) -> dict[str, np.ndarray]:
         k = self.rows
         steps, n = k, self.xy.shape[1]
         xy = world.wrap(self.xy[:k]).reshape(-1, 2)
@@ -262,4 +262,4 @@ class _TraceLog:
         columns["phi"] = self.command[:k, :, 1].reshape(-1)
         columns["goal"] = self.goal[:k].reshape(-1).astype(np.int64)
         columns["arrived"] = self.arrived[:k].reshape(-1)
-        return pd.DataFrame(columns)
+        return columns

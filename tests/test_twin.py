@@ -31,7 +31,7 @@ def test_the_same_seed_gives_the_same_run_bit_for_bit():
     scenario = random_scenario(3, 0.12, seed=11)
     first = Twin(scenario, run=RunParams(max_steps=600)).run()
     second = Twin(random_scenario(3, 0.12, seed=11), run=RunParams(max_steps=600)).run()
-    pd.testing.assert_frame_equal(first.trace, second.trace, check_exact=True)
+    pd.testing.assert_frame_equal(pd.DataFrame(first.trace), pd.DataFrame(second.trace), check_exact=True)
     assert first.summary["outcome"] == second.summary["outcome"]
 
 
@@ -50,7 +50,7 @@ def test_the_summary_has_the_contract_keys_and_is_json():
 def test_the_trace_has_one_row_per_step_and_hav_with_the_contract_columns():
     scenario = random_scenario(2, 0.12, seed=4)
     result = Twin(scenario, run=RunParams(max_steps=200)).run()
-    trace = result.trace
+    trace = pd.DataFrame(result.trace)
     expected = ["step", "t", "hav", "x", "y"] + [f"theta_{j}" for j in range(11)] + ["v", "phi", "goal", "arrived"]
     assert set(expected) <= set(trace.columns)
     assert len(trace) == (result.summary["steps"] + 1) * 2
@@ -67,7 +67,7 @@ def test_the_trace_has_one_row_per_step_and_hav_with_the_contract_columns():
 def test_executed_speed_matches_the_distance_driven():
     scenario = single((0.0, 0.0, 0.0), (40.0, 0.0, 0.0))
     result = Twin(scenario, run=RunParams(max_steps=2000)).run()
-    trace = result.trace
+    trace = pd.DataFrame(result.trace)
     driven = np.hypot(np.diff(trace.x), np.diff(trace.y)).sum()
     assert driven == pytest.approx(result.summary["havs"][0]["distance"], rel=1e-3)
 
@@ -89,7 +89,7 @@ def test_a_run_with_both_goals_hands_out_the_second_goal_after_the_first():
     ))
     result = Twin(scenario, run=RunParams(max_steps=4000)).run()
     assert result.outcome == "success" and result.summary["havs"][0]["reached"] == 2
-    goals = result.trace.goal.to_numpy()
+    goals = result.trace["goal"]
     assert goals[0] == 0 and goals[-1] == 1 and (np.diff(goals) >= 0).all()
 
 

@@ -32,7 +32,7 @@ def straighten_interest(articulation, valid, n_v: int, steerings, params: Straig
     articulation: (H, N) [rad]; valid: (H, N); steerings: (n_φ,) must contain 0. returns (H, n_v, n_φ).
     """
     level = straightening_level(articulation, valid, params)
-    straight = np.isclose(steerings, 0.0)
+    straight = np.abs(steerings) < 1e-12
     interest = np.zeros((articulation.shape[0], n_v, len(steerings)))
     interest[:, :, straight] = level[:, None, None]
     return interest

@@ -50,13 +50,15 @@ def run_command(args) -> int:
                     arrival_heading=math.radians(args.arrival_heading))
     result = Twin(scenario, params, run).run()
     if args.trace:
-        result.trace.to_parquet(args.trace, index=False)
+        import pandas as pd
+
+        pd.DataFrame(result.trace).to_parquet(args.trace, index=False)
     if args.json:
         print(json.dumps(result.summary, indent=2))
     else:
         print(format_summary(result.summary))
         if args.trace:
-            print(f"trace: {args.trace} ({len(result.trace)} rows)")
+            print(f"trace: {args.trace} ({len(result.trace['step'])} rows)")
     return 0
 
 
