@@ -79,6 +79,9 @@ class GoalParams:
     sigma_phi          σ_φ      [rad]   width of the interest Gaussian in steering
     sigma_v            σ_v      [m/s]   width of the interest Gaussian in speed
     weight             w        [-]     weight in the interest sum
+    heading_reference  -                "lookahead": e_H = Θ^P − Θ0, the paper's eq. 7; "chord": the path
+                                        heading at s_C + l_C/2, the bearing of the chord to p_P on an arc
+                                        (pj_core.path_follow explains the difference)
     """
 
     lookahead_factor: float = 0.2
@@ -87,8 +90,11 @@ class GoalParams:
     sigma_phi: float = 1.0
     sigma_v: float = 2.0
     weight: float = 1.0
+    heading_reference: str = "lookahead"
 
     def __post_init__(self) -> None:
+        _require(self.heading_reference in ("lookahead", "chord"), "GoalParams", "heading_reference",
+                 self.heading_reference, "'lookahead' or 'chord'")
         _positive("GoalParams", lookahead_factor=self.lookahead_factor, replan_deviation=self.replan_deviation,
                   sigma_phi=self.sigma_phi, sigma_v=self.sigma_v)
         _require(self.cross_track_gain >= 0, "GoalParams", "cross_track_gain", self.cross_track_gain, ">= 0")
@@ -234,6 +240,10 @@ def _from_dict(cls, data: dict[str, Any], where: str):
             else fields[name].default
         if dataclasses.is_dataclass(default):
             kwargs[name] = _from_dict(type(default), value, f"{where}.{name}")
+        elif isinstance(default, str):
+            if not isinstance(value, str):
+                raise ValueError(f"{where}.{name} must be a string; got {value!r}")
+            kwargs[name] = value
         elif isinstance(default, bool):
             if not isinstance(value, bool):
                 raise ValueError(f"{where}.{name} must be true or false; got {value!r}")

@@ -93,8 +93,11 @@ class Twin:
         self.run_params = run or RunParams()
         self.controller = PreventJack([h.geometry for h in scenario.havs], self.params, scenario.world)
 
-    def run(self, on_step=None) -> RunResult:
-        """Simulate until success, deadlock or the step cap. on_step(k, decision) is called each step."""
+    def run(self, on_step=None, record_trace: bool = True) -> RunResult:
+        """Simulate until success, deadlock or the step cap.
+
+        on_step(k, decision) is called after each decision; record_trace=False skips the trace (studies).
+        """
         scenario, world, dt = self.scenario, self.scenario.world, self.params.dt
         limit = self.params.jackknife.limit
         cap = self.run_params.max_steps
@@ -115,7 +118,7 @@ class Twin:
         chained: set[tuple[int, int]] = set()
         counts = {"jackknife": 0, "collision": 0, "chain": 0, "replans": 0, "rechecks": 0}
         events: list[dict[str, Any]] = []
-        log = _TraceLog(cap + 1, n, state.headings.shape[1])
+        log = _TraceLog(cap + 1 if record_trace else 1, n, state.headings.shape[1])
         outcome = "livelock"
         started = time.perf_counter()
 
@@ -129,7 +132,8 @@ class Twin:
             decision: Decision = self.controller.decide(obs)
             if on_step is not None:
                 on_step(step, decision)
-            log.record(step, state, decision.speed, decision.steering, stage, arrived)
+            if record_trace:
+                log.record(step, state, decision.speed, decision.steering, stage, arrived)
             counts["replans"] += int(decision.replanned.sum())
             counts["rechecks"] += int(decision.rechecked_failed.sum())
             for i in np.flatnonzero(decision.replanned):
@@ -180,7 +184,8 @@ class Twin:
                 break
 
         wall = time.perf_counter() - started
-        log.record(step, state, np.full(n, np.nan), np.full(n, np.nan), stage, arrived)
+        if record_trace:
+            log.record(step, state, np.full(n, np.nan), np.full(n, np.nan), stage, arrived)
         planned = np.array([sum(lengths.values()) for lengths in self.controller.initial_path_lengths])
         avg_speed = metrics.average_speed(distance, driving_time)
         deviation = metrics.path_deviation(distance, planned)
@@ -213,7 +218,7 @@ class Twin:
                 for i, hav in enumerate(scenario.havs)
             ],
         }
-        trace = log.frame(world, state.n_segments, dt)
+        trace = log.frame(world, state.n_segments, dt) if record_trace else {}
         return RunResult(summary=summary, trace=trace, events=events)
 
 
