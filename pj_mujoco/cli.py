@@ -14,7 +14,7 @@ import argparse
 import importlib
 import sys
 
-COMMANDS = ("twin",)
+COMMANDS = ("twin", "mjcf", "view")
 """Subcommand modules, in the order `pj --help` lists them."""
 
 

@@ -1,0 +1,27 @@
+# Two commands (README): `make demo` runs the main job, `make test` runs the tests.
+# Both bootstrap a virtual environment in .venv on first use.
+
+PYTHON ?= python3
+VENV := .venv
+STAMP := $(VENV)/.installed
+
+.PHONY: demo test lint bench models
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e '.[dev,notebooks,dask]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(VENV)/bin/pj twin --havs 5 --density 0.12 --world torus --seed 7 --max-steps 10000
+
+test: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/pytest
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+
+bench: $(STAMP)
+	$(VENV)/bin/python benchmarks/bench_twin.py

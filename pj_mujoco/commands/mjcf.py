@@ -1,0 +1,62 @@
+"""`pj mjcf`: write a baggage-tractor vehicle or fleet to MJCF XML, or regenerate models/."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "mjcf",
+        help="write a vehicle or fleet model to MJCF XML",
+        description="Generate MuJoCo MJCF for an airport baggage tractor with carts (MjSpec). Examples: "
+        "pj mjcf --preset baggage-4cart --out models/baggage_4cart.xml; "
+        "pj mjcf --preset baggage-2cart --fleet 3 --out models/fleet_3.xml; "
+        "pj mjcf --regenerate-models",
+    )
+    parser.add_argument("--preset", default="baggage-2cart",
+                        help="vehicle preset: baggage-2cart (default) or baggage-4cart")
+    parser.add_argument("--carts", type=int, default=None, help="number of carts (1-5), overrides the preset's")
+    parser.add_argument("--hitch-offset", type=float, default=None, metavar="M",
+                        help="every hitch this far behind its axle [m] (0 = the kinematic on-axle model)")
+    parser.add_argument("--fleet", type=int, default=None, metavar="N",
+                        help="N vehicles parked side by side instead of one")
+    parser.add_argument("--timestep", type=float, default=None, metavar="S", help="physics timestep [s]")
+    parser.add_argument("--out", type=Path, default=None, help="output file (default: print to stdout)")
+    parser.add_argument("--regenerate-models", action="store_true",
+                        help="rewrite every file of the repository's models/ folder and exit")
+    parser.add_argument("--models-dir", type=Path, default=None, help="folder for --regenerate-models")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from pj_mujoco import mjcf
+    from pj_mujoco.vehicle_spec import preset
+
+    if args.regenerate_models:
+        for path in mjcf.write_models(args.models_dir or mjcf.MODELS_DIR):
+            print(f"wrote {path}")
+        return 0
+    spec = preset(args.preset)
+    if args.carts is not None:
+        spec = spec.with_carts(args.carts)
+    if args.hitch_offset is not None:
+        spec = spec.with_hitch_offset(args.hitch_offset)
+    timestep = {} if args.timestep is None else {"timestep": args.timestep}
+    if args.fleet is None:
+        model = mjcf.vehicle_spec_model(spec, **timestep)
+    else:
+        if args.fleet < 1:
+            raise ValueError(f"--fleet must be >= 1 vehicles; got {args.fleet}")
+        model = mjcf.fleet_spec(spec, mjcf.side_by_side_poses(args.fleet, spec), name=f"fleet_{args.fleet}",
+                                **timestep)
+    xml = model.to_xml()
+    if args.out is None:
+        sys.stdout.write(xml)
+    else:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(xml)
+        print(f"wrote {args.out}")
+    return 0

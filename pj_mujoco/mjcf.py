@@ -1,0 +1,643 @@
+"""MjSpec generator: baggage tractors towing passive-yaw carts, one vehicle or a fleet scene.
+
+The assembly drawing, front to back (x forward, y left, z up; every body frame sits at the centre of its
+axle, at wheel-centre height, so that a pose "at the rear axle" is the body frame itself):
+
+    world
+    └─ v0/tractor                 freejoint; frame = rear-axle centre; site v0/axle1
+       ├─ knuckle_left/right      hinge z (steer_*) at (l0, ±t/2) -> wheel_front_* hinge y; site v0/axle0
+       ├─ wheel_rear_left/right   hinge y, driven through tendon v0/differential (0.5/0.5)
+       └─ v0/cart0/drawbar        at the tractor hitch (hitch_offset behind the rear axle)
+          │                       hinge z v0/cart0/hitch (passive yaw) + hinge y v0/cart0/hitch_pitch
+          ├─ dolly_wheel_*        hinge y at the dolly axle, drawbar_length behind the hitch; site v0/axle2
+          └─ v0/cart0/body        at the dolly axle: hinge z v0/cart0/turntable (passive yaw)
+             ├─ wheel_*           hinge y at the rear axle, wheelbase behind; site v0/axle3
+             └─ v0/cart1/drawbar  at the rear hitch (the cart's hitch_offset behind its rear axle) ...
+
+Virtual-axle sites: v{i}/axle0 = tractor front axle, v{i}/axle1 = tractor rear axle (the reference
+point), then v{i}/axle{2k+2} = dolly axle of cart k and v{i}/axle{2k+3} = its rear axle: one site per
+kinematic axle of pj_core's `axle_positions`, at the midpoint of the two wheel centres. All names come
+from `VehicleNames`.
+
+Actuators per vehicle: v{i}/drive (velocity servo on the differential tendon, ctrl = rim speed [m/s],
+force limited to drive_torque / wheel_radius), v{i}/steer_left and v{i}/steer_right (pid position servos
+on the knuckles, input = knuckle angle [rad], slewmax = steering rate x the Ackermann rate ratio). The
+controller-side limits (acceleration ramp, steering rate) are in `pj_mujoco.actuation`.
+
+Modelling choices (measured, see docs/physics_model.md and benchmarks/bench_physics.py):
+- Wheels collide as spheres (sphere-plane contact, one point under the wheel centre) and look like
+  cylinders. Steering a sphere about the vertical through its centre scrubs nothing; a cylinder
+  collision wheel scrubs, slips 3-5 % and costs 4-7 solver iterations (SPEC 9).
+- Contact filtering: wheels have contype 1 / conaffinity 0 and the ground contype 0 / conaffinity 1, so
+  wheels touch the ground only; chassis and bodies are visual only (vehicles pass through each other:
+  collisions are the controller's business and are measured, not simulated).
+- Hitch = yaw + small pitch DOF, turntable = yaw: the tree then has no loop and no over-constrained
+  pitch between the 4 + 4·n wheel contacts. Damping and armature on every passive joint.
+- implicitfast integrator, Newton solver (1.0 iteration per step), elliptic friction cones; timestep
+  5 ms (DEFAULT_TIMESTEP): the steady-state angles are the same at 2, 5 and 10 ms and within 0.02° up to
+  50 ms, but speed-step responses stay within their limit only up to 10 ms (benchmarks/bench_physics.py).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from pj_mujoco.actuation import ackermann_angles, max_ackermann_rate_ratio
+from pj_mujoco.vehicle_spec import CartSpec, FrictionSpec, TractorSpec, VehicleSpec, kinematic_lengths
+
+DEFAULT_TIMESTEP = 0.005
+"""Physics step [s]. 2, 5 and 10 ms give the same steady-state angles and step responses (benchmark);
+5 ms keeps the contact time constant (20 ms) at 4 steps, divides the 50 Hz state and 20 Hz control
+periods, and leaves a factor 2 of margin below 10 ms, the largest step that passes everything."""
+
+KNUCKLE_MASS = 10.0
+"""Mass of one steering knuckle with hub [kg] (ASSUMPTION), taken out of the tractor chassis mass."""
+
+KNUCKLE_INERTIA = 0.1
+"""Knuckle rotational inertia about each axis [kg·m²] (ASSUMPTION: a 10 kg part of ~0.15 m radius)."""
+
+WHEEL_DAMPING = 0.3
+"""Wheel bearing damping [N·m·s/rad]: a viscous stand-in for rolling resistance, about 25 N per 0.2 m cart
+wheel at 3 m/s (ω = 15 rad/s), i.e. C_rr ≈ 0.015 of a loaded cart wheel's share."""
+
+WHEEL_ARMATURE = 0.01
+"""Wheel joint armature [kg·m²], small against the wheels' own ~0.25-0.8 kg·m²; it only regularizes."""
+
+STEER_ARMATURE = 0.2
+"""Knuckle joint armature [kg·m²] (steering linkage and power-steering ram, ASSUMPTION)."""
+
+GROUND_SIZE_MARGIN = 30.0
+"""The ground plane reaches this far [m] beyond the fleet's bounding box."""
+
+COLORS = {
+    "tractor": (0.95, 0.65, 0.1, 1.0),
+    "cart": (0.3, 0.45, 0.7, 1.0),
+    "drawbar": (0.2, 0.2, 0.2, 1.0),
+    "wheel": (0.08, 0.08, 0.08, 1.0),
+    "goal": (0.1, 0.8, 0.2, 0.5),
+}
+
+# A cylinder's axis is its local z; a wheel spins about y: rotate +90° about x. MuJoCo quaternion order
+# is (w, x, y, z).
+_WHEEL_QUAT = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)
+
+
+def yaw_quat(heading: float) -> tuple[float, float, float, float]:
+    """MuJoCo (w, x, y, z) quaternion of a rotation by `heading` [rad] about z."""
+    return (math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2))
+
+
+# --------------------------------------------------------------------------------------------- names
+
+
+@dataclass(frozen=True)
+class VehicleNames:
+    """Every MJCF name of one vehicle, built in this one place: ``VehicleNames(3).cart(2, "turntable")``
+    is ``"v3/cart2/turntable"``."""
+
+    index: int
+
+    @property
+    def prefix(self) -> str:
+        return f"v{self.index}/"
+
+    def __call__(self, *parts: str) -> str:
+        return self.prefix + "/".join(parts)
+
+    def tractor(self, part: str | None = None) -> str:
+        return self("tractor") if part is None else self("tractor", part)
+
+    def cart(self, k: int, part: str) -> str:
+        return self(f"cart{k}", part)
+
+    def axle(self, j: int) -> str:
+        """Site of virtual axle j (0 = tractor front, 1 = tractor rear, 2k+2 / 2k+3 = cart k)."""
+        return self(f"axle{j}")
+
+    def segment_body(self, j: int) -> str:
+        """Body of kinematic segment j: 0 = tractor, 2k+1 = cart k's drawbar, 2k+2 = cart k's body."""
+        if j == 0:
+            return self.tractor()
+        k, part = divmod(j - 1, 2)
+        return self.cart(k, "drawbar" if part == 0 else "body")
+
+    @property
+    def drive(self) -> str:
+        return self("drive")
+
+    @property
+    def differential(self) -> str:
+        return self("differential")
+
+    def steer(self, side: str) -> str:
+        return self(f"steer_{side}")
+
+    @property
+    def goal(self) -> str:
+        return self("goal")
+
+
+# ------------------------------------------------------------------------------------------ defaults
+
+
+def add_defaults(model: mujoco.MjSpec, spec: VehicleSpec) -> dict[str, mujoco.MjsDefault]:
+    """Default classes grouped by role; bodies then only name a class.
+
+    The spec-dependent values of the classes (friction, joint damping and ranges) come from `spec`, the
+    fleet's first vehicle and its first cart; the parts still pass their own values, and the XML writer
+    keeps only those that differ from the class (a fleet of mixed vehicles).
+
+    visual      geoms drawn only: no contact, no mass (the bodies carry explicit inertia)
+    wheel       the sphere that touches the ground: contype 1 / conaffinity 0, sliding friction only
+    ground      the plane: contype 0 / conaffinity 1 (wheels touch the ground, nothing else touches)
+    wheel_spin  hinge about the axle (y)
+    steer       knuckle hinge about z, limited
+    hitch       passive yaw about z; hitch_pitch passive pitch about y; turntable passive yaw about z
+    axle        virtual-axle sites; goal   goal markers
+    """
+    root = model.default
+    classes: dict[str, mujoco.MjsDefault] = {}
+
+    def add(name: str) -> mujoco.MjsDefault:
+        classes[name] = model.add_default(name, root)
+        return classes[name]
+
+    visual = add("visual")
+    visual.geom.contype, visual.geom.conaffinity = 0, 0
+    visual.geom.group = 2
+    visual.geom.density = 0.0
+
+    wheel = add("wheel")
+    wheel.geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+    wheel.geom.contype, wheel.geom.conaffinity = 1, 0
+    wheel.geom.condim = 3
+    wheel.geom.group = 3
+    wheel.geom.density = 0.0
+    wheel.geom.rgba = (0.5, 0.5, 0.5, 0.3)
+    wheel.geom.friction = (spec.friction.sliding, 0.0, 0.0)  # condim 3: no torsional or rolling friction
+    wheel.geom.solref = (spec.friction.contact_timeconst, spec.friction.contact_dampratio)
+
+    ground = add("ground")
+    ground.geom.type = mujoco.mjtGeom.mjGEOM_PLANE
+    ground.geom.contype, ground.geom.conaffinity = 0, 1
+    ground.geom.condim = 3
+    ground.geom.friction = (spec.friction.sliding, 0.0, 0.0)
+    ground.geom.solref = wheel.geom.solref  # contact solref mixes the two geoms': keep them equal
+
+    spin = add("wheel_spin")
+    spin.joint.type = mujoco.mjtJoint.mjJNT_HINGE
+    spin.joint.axis = (0.0, 1.0, 0.0)
+    spin.joint.damping = (WHEEL_DAMPING, 0.0, 0.0)
+    spin.joint.armature = WHEEL_ARMATURE
+
+    steer = add("steer")
+    steer.joint.type = mujoco.mjtJoint.mjJNT_HINGE
+    steer.joint.axis = (0.0, 0.0, 1.0)
+    steer.joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+    steer.joint.armature = STEER_ARMATURE
+    inner = _inner_wheel_max(spec.tractor)
+    steer.joint.range = (-inner, inner)
+
+    cart = spec.carts[0]
+    for name, axis, limit in (("hitch", (0.0, 0.0, 1.0), cart.hitch_yaw_limit),
+                              ("hitch_pitch", (0.0, 1.0, 0.0), cart.hitch_pitch_limit),
+                              ("turntable", (0.0, 0.0, 1.0), cart.turntable_limit)):
+        joint = add(name).joint
+        joint.type = mujoco.mjtJoint.mjJNT_HINGE
+        joint.axis = axis
+        joint.damping = (cart.joint_damping, 0.0, 0.0)
+        joint.armature = cart.joint_armature
+        joint.limited = _limited(limit)
+        joint.range = (-limit, limit) if limit else (0.0, 0.0)
+
+    axle = add("axle")
+    axle.site.type = mujoco.mjtGeom.mjGEOM_SPHERE
+    axle.site.size = (0.06, 0.0, 0.0)
+    axle.site.rgba = (1.0, 0.1, 0.1, 1.0)
+    axle.site.group = 4
+
+    goal = add("goal")
+    goal.site.rgba = COLORS["goal"]
+    goal.site.group = 1
+    return classes
+
+
+def _limited(limit: float | None) -> int:
+    return mujoco.mjtLimited.mjLIMITED_TRUE if limit else mujoco.mjtLimited.mjLIMITED_FALSE
+
+
+def _inner_wheel_max(tractor: TractorSpec) -> float:
+    """The inner knuckle's angle at full steering φ_max [rad]: the knuckles' joint and servo range."""
+    return float(ackermann_angles(tractor.steering_range, wheelbase=tractor.wheelbase, track=tractor.track)[0])
+
+
+# -------------------------------------------------------------------------------------------- parts
+
+
+@dataclass(frozen=True)
+class Axle:
+    """What `add_axle` made: the two wheel spin joints, the knuckle joints (steered axles) and the site."""
+
+    wheel_joints: tuple[str, str]
+    steer_joints: tuple[str, str] | None
+    site: str
+
+
+def _box_inertia(mass: float, size: Sequence[float]) -> tuple[float, float, float]:
+    """Principal inertia [kg·m²] of a solid box of `size` (x, y, z) [m]."""
+    x, y, z = size
+    return (mass * (y * y + z * z) / 12, mass * (x * x + z * z) / 12, mass * (x * x + y * y) / 12)
+
+
+def _wheel_inertia(mass: float, radius: float, width: float) -> tuple[float, float, float]:
+    """Solid disc spinning about y: I_y = m r²/2, I_x = I_z = m (3 r² + w²)/12."""
+    diametral = mass * (3 * radius * radius + width * width) / 12
+    return (diametral, mass * radius * radius / 2, diametral)
+
+
+def _set_inertia(body: mujoco.MjsBody, mass: float, pos: Sequence[float], inertia: Sequence[float]) -> None:
+    body.explicitinertial = True
+    body.mass = mass
+    body.ipos = tuple(pos)
+    body.inertia = tuple(inertia)
+
+
+def add_axle(
+    *,
+    parent: mujoco.MjsBody,
+    classes: dict[str, mujoco.MjsDefault],
+    name: str,
+    site: str,
+    x: float,
+    z: float = 0.0,
+    track: float,
+    radius: float,
+    width: float,
+    wheel_mass: float,
+    friction: FrictionSpec,
+    steer_range: float | None = None,
+) -> Axle:
+    """Two wheels on hinge joints at (x, ±track/2, z) of `parent`, and the axle's virtual-axle site.
+
+    name: prefix of the wheel names, e.g. "v0/tractor/wheel_rear" -> "..._left" / "..._right".
+    steer_range: if given, each wheel hangs from a knuckle body with a limited hinge about z
+    (±steer_range [rad]) named "<name-without-wheel>/knuckle_<side>"; the kingpin passes through the
+    wheel centre, so a sphere wheel steers without scrub.
+    """
+    wheel_joints, steer_joints = [], []
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        pos = (x, sign * track / 2, z)
+        carrier = parent
+        wheel_pos = pos
+        if steer_range is not None:
+            knuckle_name = name.replace("wheel_front", "knuckle") + f"_{side}"
+            carrier = parent.add_body(name=knuckle_name, pos=pos)
+            _set_inertia(carrier, KNUCKLE_MASS, (0, 0, 0), (KNUCKLE_INERTIA,) * 3)
+            carrier.add_joint(classes["steer"], name=knuckle_name, range=(-steer_range, steer_range))
+            steer_joints.append(knuckle_name)
+            wheel_pos = (0.0, 0.0, 0.0)
+        wheel_name = f"{name}_{side}"
+        wheel = carrier.add_body(name=wheel_name, pos=wheel_pos)
+        _set_inertia(wheel, wheel_mass, (0, 0, 0), _wheel_inertia(wheel_mass, radius, width))
+        wheel.add_joint(classes["wheel_spin"], name=wheel_name)
+        wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, 0, 0),
+                       friction=(friction.sliding, 0.0, 0.0),
+                       solref=(friction.contact_timeconst, friction.contact_dampratio))
+        wheel.add_geom(classes["visual"], name=f"{wheel_name}/tyre", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                       size=(radius, width / 2, 0), quat=_WHEEL_QUAT, rgba=COLORS["wheel"])
+        wheel_joints.append(wheel_name)
+    parent.add_site(classes["axle"], name=site, pos=(x, 0.0, z))
+    return Axle(tuple(wheel_joints), tuple(steer_joints) if steer_joints else None, site)
+
+
+@dataclass(frozen=True)
+class Tractor:
+    """What `add_tractor` made."""
+
+    body: mujoco.MjsBody
+    front: Axle
+    rear: Axle
+    hitch_pos: tuple[float, float, float]
+
+
+def add_tractor(
+    *,
+    model: mujoco.MjSpec,
+    parent: mujoco.MjsBody,
+    classes: dict[str, mujoco.MjsDefault],
+    names: VehicleNames,
+    tractor: TractorSpec,
+    friction: FrictionSpec,
+    pose: tuple[float, float, float],
+) -> Tractor:
+    """The tractor body with a freejoint, its rear-axle centre at `pose` = (x, y, heading) [m, m, rad]."""
+    x, y, heading = pose
+    r = tractor.wheel_radius
+    body = parent.add_body(name=names.tractor(), pos=(x, y, r), quat=yaw_quat(heading))
+    body.add_freejoint(name=names.tractor("root"))
+    chassis_mass = tractor.mass - 2 * KNUCKLE_MASS
+    _set_inertia(body, chassis_mass, (tractor.com_ahead, 0.0, tractor.com_height - r),
+                 _box_inertia(chassis_mass, tractor.body_size))
+    length, width, height = tractor.body_size
+    clearance = 0.15  # visual only: the chassis box floats 0.15 m above ground
+    body.add_geom(classes["visual"], name=names.tractor("chassis"), type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=(length / 2, width / 2, height / 2),
+                  pos=(length / 2 - tractor.body_rear, 0.0, clearance + height / 2 - r), rgba=COLORS["tractor"])
+    front = add_axle(parent=body, classes=classes, name=names.tractor("wheel_front"), site=names.axle(0),
+                     x=tractor.wheelbase, track=tractor.track, radius=r, width=tractor.wheel_width,
+                     wheel_mass=tractor.wheel_mass, friction=friction, steer_range=_inner_wheel_max(tractor))
+    rear = add_axle(parent=body, classes=classes, name=names.tractor("wheel_rear"), site=names.axle(1),
+                    x=0.0, track=tractor.track, radius=r, width=tractor.wheel_width, wheel_mass=tractor.wheel_mass,
+                    friction=friction)
+    hitch_pos = (-tractor.hitch_offset, 0.0, 0.0)
+    body.add_site(classes["axle"], name=names.tractor("hitch"), pos=hitch_pos, rgba=(0.1, 0.1, 1.0, 1.0))
+    return Tractor(body, front, rear, hitch_pos)
+
+
+def _add_passive_joint(body: mujoco.MjsBody, joint_class: mujoco.MjsDefault, name: str, cart: CartSpec,
+                       limit: float | None) -> None:
+    """A passive hinge of the cart's class with the cart's damping, armature and ±limit (None = free)."""
+    body.add_joint(joint_class, name=name, damping=(cart.joint_damping, 0.0, 0.0), armature=cart.joint_armature,
+                   limited=_limited(limit), range=(-limit, limit) if limit else (0.0, 0.0))
+
+
+@dataclass(frozen=True)
+class Cart:
+    """What `add_cart` made: the drawbar (segment 2k+1) and the body (segment 2k+2)."""
+
+    drawbar: mujoco.MjsBody
+    body: mujoco.MjsBody
+    dolly: Axle
+    rear: Axle
+    hitch_pos: tuple[float, float, float]
+
+
+def add_cart(
+    *,
+    parent: mujoco.MjsBody,
+    classes: dict[str, mujoco.MjsDefault],
+    names: VehicleNames,
+    k: int,
+    cart: CartSpec,
+    friction: FrictionSpec,
+    hitch_pos: tuple[float, float, float],
+    hitch_height: float,
+) -> Cart:
+    """Cart k hooked at `hitch_pos` of `parent` (its frame; the hitch is `hitch_height` [m] above ground).
+
+    The drawbar's kinematic length is horizontal: the dolly axle sits drawbar_length behind the hitch and
+    (cart wheel radius − hitch_height) lower or higher, so the drawbar is level at hitch_pitch = 0 only
+    when the heights match, and the chain is at rest on flat ground at every joint's zero.
+    """
+    r = cart.wheel_radius
+    drop = r - hitch_height
+    drawbar = parent.add_body(name=names.cart(k, "drawbar"), pos=hitch_pos)
+    _add_passive_joint(drawbar, classes["hitch"], names.cart(k, "hitch"), cart, cart.hitch_yaw_limit)
+    _add_passive_joint(drawbar, classes["hitch_pitch"], names.cart(k, "hitch_pitch"), cart, cart.hitch_pitch_limit)
+    dolly_x = -cart.drawbar_length
+    # ASSUMPTION: the drawbar's and axle beam's mass sits 80 % of the way back, at the axle.
+    _set_inertia(drawbar, cart.dolly_mass, (0.8 * dolly_x, 0.0, 0.8 * drop),
+                 _box_inertia(cart.dolly_mass, (cart.drawbar_length, cart.track, 0.2)))
+    drawbar.add_geom(classes["visual"], name=names.cart(k, "drawbar_bar"), type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                     fromto=(0.0, 0.0, 0.0, dolly_x, 0.0, drop), size=(0.03, 0, 0), rgba=COLORS["drawbar"])
+    drawbar.add_geom(classes["visual"], name=names.cart(k, "dolly_beam"), type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                     fromto=(dolly_x, -cart.track / 2, drop, dolly_x, cart.track / 2, drop), size=(0.04, 0, 0),
+                     rgba=COLORS["drawbar"])
+    dolly = add_axle(parent=drawbar, classes=classes, name=names.cart(k, "dolly_wheel"), site=names.axle(2 * k + 2),
+                     x=dolly_x, z=drop, track=cart.track, radius=r, width=cart.wheel_width,
+                     wheel_mass=cart.wheel_mass, friction=friction)
+
+    body = drawbar.add_body(name=names.cart(k, "body"), pos=(dolly_x, 0.0, drop))
+    _add_passive_joint(body, classes["turntable"], names.cart(k, "turntable"), cart, cart.turntable_limit)
+    mass = cart.body_mass + cart.payload_mass
+    _set_inertia(body, mass, (-cart.wheelbase / 2, 0.0, cart.com_height - r), _box_inertia(mass, cart.body_size))
+    length, width, height = cart.body_size
+    deck = 0.35  # visual only: bed underside 0.35 m above ground
+    body.add_geom(classes["visual"], name=names.cart(k, "bed"), type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=(length / 2, width / 2, height / 2), pos=(-cart.wheelbase / 2, 0.0, deck + height / 2 - r),
+                  rgba=COLORS["cart"])
+    rear = add_axle(parent=body, classes=classes, name=names.cart(k, "wheel"), site=names.axle(2 * k + 3),
+                    x=-cart.wheelbase, track=cart.track, radius=r, width=cart.wheel_width, wheel_mass=cart.wheel_mass,
+                    friction=friction)
+    rear_hitch = (-cart.wheelbase - cart.hitch_offset, 0.0, 0.0)
+    body.add_site(classes["axle"], name=names.cart(k, "rear_hitch"), pos=rear_hitch, rgba=(0.1, 0.1, 1.0, 1.0))
+    return Cart(drawbar, body, dolly, rear, rear_hitch)
+
+
+def _knuckle_inertia_about_z(tractor: TractorSpec) -> float:
+    """Inertia the steering servo turns [kg·m²]: knuckle + wheel about the vertical + armature."""
+    return KNUCKLE_INERTIA + _wheel_inertia(tractor.wheel_mass, tractor.wheel_radius, tractor.wheel_width)[2] \
+        + STEER_ARMATURE
+
+
+def add_actuators(*, model: mujoco.MjSpec, names: VehicleNames, spec: VehicleSpec, tractor: Tractor) -> None:
+    """Open differential + drive servo on the rear wheels, one pid position servo per knuckle."""
+    limits, t = spec.actuators, spec.tractor
+    tendon = model.add_tendon(name=names.differential)
+    for joint in tractor.rear.wheel_joints:
+        tendon.wrap_joint(joint, 0.5)  # open differential: the tendon is the mean wheel angle
+
+    drive = model.add_actuator(name=names.drive, target=names.differential)
+    # Velocity servo; gear = r turns the tendon's mean wheel speed [rad/s] into rim speed [m/s] and the
+    # actuator force into the traction force [N], limited to drive_torque / r.
+    drive.set_to_velocity(kv=spec.total_mass / limits.speed_time_constant)
+    drive.trntype = mujoco.mjtTrn.mjTRN_TENDON
+    drive.gear = (t.wheel_radius, 0, 0, 0, 0, 0)
+    drive.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    drive.ctrlrange = (-limits.top_speed, limits.top_speed)
+    drive.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    force = limits.drive_torque / t.wheel_radius
+    drive.forcerange = (-force, force)
+
+    inner_max = _inner_wheel_max(t)
+    ratio = max_ackermann_rate_ratio(t.steering_range, wheelbase=t.wheelbase, track=t.track)
+    kp = _knuckle_inertia_about_z(t) * limits.steering_bandwidth ** 2
+    for side, joint in zip(("left", "right"), tractor.front.steer_joints, strict=True):
+        servo = model.add_actuator(name=names.steer(side), target=joint)
+        # pid with slewmax needs the position-only input signature (SPEC 9). The hardware rate limit is
+        # the steering rate times the inner wheel's Ackermann ratio, with 10 % headroom, so that it
+        # never bites into a φ ramp that the CommandShaper already limited.
+        servo.set_to_pid(kp=kp, dampratio=1.0, slewmax=1.1 * ratio * limits.steering_rate,
+                         ctrlspec=int(mujoco.mjtCtrlInput.mjINPUT_POS))
+        servo.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        servo.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        servo.ctrlrange = (-inner_max, inner_max)
+        servo.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        servo.forcerange = (-limits.steering_torque, limits.steering_torque)
+
+
+def add_vehicle(
+    *,
+    model: mujoco.MjSpec,
+    classes: dict[str, mujoco.MjsDefault],
+    names: VehicleNames,
+    spec: VehicleSpec,
+    pose: tuple[float, float, float],
+) -> None:
+    """One tractor with its carts (trailers aligned behind it) and its actuators, rear axle at `pose`."""
+    tractor = add_tractor(model=model, parent=model.worldbody, classes=classes, names=names, tractor=spec.tractor,
+                          friction=spec.friction, pose=pose)
+    parent, hitch_pos, hitch_height = tractor.body, tractor.hitch_pos, spec.tractor.wheel_radius
+    for k, cart_spec in enumerate(spec.carts):
+        cart = add_cart(parent=parent, classes=classes, names=names, k=k, cart=cart_spec, friction=spec.friction,
+                        hitch_pos=hitch_pos, hitch_height=hitch_height)
+        parent, hitch_pos, hitch_height = cart.body, cart.hitch_pos, cart_spec.wheel_radius
+    add_actuators(model=model, names=names, spec=spec, tractor=tractor)
+
+
+# ---------------------------------------------------------------------------------------- the scene
+
+
+def _vehicle_extent(spec: VehicleSpec, pose: tuple[float, float, float]) -> np.ndarray:
+    """(2, 2) [[x_min, y_min], [x_max, y_max]] of a straight vehicle at `pose` [m]."""
+    x, y, heading = pose
+    direction = np.array([math.cos(heading), math.sin(heading)])
+    lengths = kinematic_lengths(spec)
+    front = np.array([x, y]) + direction * (lengths[0] + 1.0)
+    tail = np.array([x, y]) - direction * (sum(lengths[1:]) + 1.0)
+    half_width = 1.0
+    points = np.array([front, tail])
+    return np.array([points.min(axis=0) - half_width, points.max(axis=0) + half_width])
+
+
+def _add_camera(model: mujoco.MjSpec, low: np.ndarray, high: np.ndarray) -> None:
+    """A fixed camera, tilted 30° from the vertical, that sees the whole box [low, high] (world xy)."""
+    centre = (low + high) / 2
+    fovy, aspect = 45.0, 4 / 3  # the horizontal field of view of a 4:3 image is `aspect` times wider
+    half_x, half_y = (high - low) / 2
+    half = max(half_y, half_x / aspect) + 1.0
+    tilt = math.radians(30.0)
+    # Far enough that the box's half-size fits in half the vertical field of view.
+    distance = half / math.tan(math.radians(fovy / 2))
+    pos = (centre[0], centre[1] - distance * math.sin(tilt), distance * math.cos(tilt))
+    # xyaxes: image x along world x, image y up the slope; the camera looks along −z_cam at the centre.
+    model.worldbody.add_camera(name="overview", pos=pos, fovy=fovy,
+                               xyaxes=(1, 0, 0, 0, math.cos(tilt), math.sin(tilt)))
+
+
+def _add_goal(model: mujoco.MjSpec, classes, names: VehicleNames, goal: tuple[float, float, float]) -> None:
+    x, y, heading = goal
+    model.worldbody.add_site(classes["goal"], name=names.goal, type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                             pos=(x, y, 0.01), size=(0.6, 0.01, 0))
+    arrow = (x + 0.6 * math.cos(heading), y + 0.6 * math.sin(heading), 0.03)
+    model.worldbody.add_site(classes["goal"], name=names("goal_heading"), type=mujoco.mjtGeom.mjGEOM_BOX,
+                             pos=arrow, quat=yaw_quat(heading), size=(0.6, 0.08, 0.02))
+
+
+def fleet_spec(
+    specs: VehicleSpec | Sequence[VehicleSpec],
+    poses: Sequence[tuple[float, float, float]],
+    goals: Sequence[tuple[float, float, float]] | None = None,
+    *,
+    timestep: float = DEFAULT_TIMESTEP,
+    name: str = "fleet",
+) -> mujoco.MjSpec:
+    """A scene: ground plane, light, camera "overview" framing the fleet, vehicle i (named v{i}/...) with
+    its rear-axle centre at poses[i] = (x, y, heading) [m, m, rad] and its carts aligned behind it, and
+    optionally a goal marker v{i}/goal at goals[i].
+
+    specs: one VehicleSpec for all, or one per pose.
+    """
+    poses = [tuple(float(v) for v in p) for p in poses]
+    if not poses:
+        raise ValueError("fleet_spec needs at least one pose; got none")
+    for i, pose in enumerate(poses):
+        if len(pose) != 3 or not all(math.isfinite(v) for v in pose):
+            raise ValueError(f"fleet_spec poses[{i}] must be three finite numbers (x, y, heading); got {pose!r}")
+    if isinstance(specs, VehicleSpec):
+        specs = [specs] * len(poses)
+    specs = list(specs)
+    if len(specs) != len(poses):
+        raise ValueError(f"fleet_spec got {len(specs)} vehicle specs for {len(poses)} poses; give one or one each")
+    if goals is not None and len(goals) != len(poses):
+        raise ValueError(f"fleet_spec got {len(goals)} goals for {len(poses)} poses; give one each or None")
+    if not timestep > 0:
+        raise ValueError(f"fleet_spec timestep must be > 0 s; got {timestep!r}")
+
+    model = mujoco.MjSpec()
+    model.modelname = name
+    model.compiler.degree = False  # every angle in this file is in radians
+    model.compiler.autolimits = True
+    model.option.timestep = timestep
+    model.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    model.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    model.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    model.visual.global_.offwidth = 1280
+    model.visual.global_.offheight = 960
+    classes = add_defaults(model, specs[0])
+
+    boxes = np.array([_vehicle_extent(s, p) for s, p in zip(specs, poses, strict=True)])
+    low, high = boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)
+    if goals is not None:
+        goal_xy = np.array([g[:2] for g in goals], dtype=float)
+        low, high = np.minimum(low, goal_xy.min(axis=0) - 2), np.maximum(high, goal_xy.max(axis=0) + 2)
+    centre, half = (low + high) / 2, (high - low) / 2 + GROUND_SIZE_MARGIN
+
+    texture = model.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                                builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=512, height=512,
+                                rgb1=(0.42, 0.42, 0.42), rgb2=(0.36, 0.36, 0.36))
+    # texuniform: texrepeat counts per metre, so the checker squares are 2 m whatever the plane's size.
+    material = model.add_material(name="apron", texrepeat=(0.5, 0.5), texuniform=True, reflectance=0.0)
+    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
+    # Geom frictions combine by max: a ground at the smallest μ lets every wheel keep its own.
+    ground_mu = min(s.friction.sliding for s in specs)
+    model.worldbody.add_geom(classes["ground"], name="ground", pos=(centre[0], centre[1], 0.0),
+                             size=(half[0], half[1], 0.1), friction=(ground_mu, 0.0, 0.0), material="apron")
+    model.worldbody.add_light(name="sun", pos=(centre[0], centre[1], 50.0), dir=(0.3, 0.3, -1.0),
+                              type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=(0.8, 0.8, 0.8),
+                              ambient=(0.3, 0.3, 0.3), castshadow=False)
+    _add_camera(model, low, high)
+
+    for i, (spec, pose) in enumerate(zip(specs, poses, strict=True)):
+        add_vehicle(model=model, classes=classes, names=VehicleNames(i), spec=spec, pose=pose)
+        if goals is not None:
+            _add_goal(model, classes, VehicleNames(i), tuple(float(v) for v in goals[i]))
+    return model
+
+
+def vehicle_spec_model(spec: VehicleSpec, *, timestep: float = DEFAULT_TIMESTEP) -> mujoco.MjSpec:
+    """One vehicle, named v0/..., with its rear axle at the origin heading +x, on a ground plane."""
+    return fleet_spec(spec, [(0.0, 0.0, 0.0)], timestep=timestep, name="baggage_tractor")
+
+
+def side_by_side_poses(n: int, spec: VehicleSpec, *, gap: float = 2.0) -> list[tuple[float, float, float]]:
+    """n vehicles parked side by side, heading +x, rear axles on the y axis `gap` [m] apart (wheel to wheel,
+    counting the widest body), centred on the origin."""
+    width = max(spec.tractor.body_size[1], *(c.body_size[1] for c in spec.carts))
+    pitch = width + gap
+    return [(0.0, (i - (n - 1) / 2) * pitch, 0.0) for i in range(n)]
+
+
+# ------------------------------------------------------------------------------------ models/ files
+
+MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
+"""The repository's models/ folder (generated presets, checked against the generator by a test)."""
+
+
+def generated_models() -> dict[str, mujoco.MjSpec]:
+    """Every file of models/ and the spec it is generated from: `pj mjcf --regenerate-models` writes them."""
+    from pj_mujoco.vehicle_spec import preset
+
+    two, four = preset("baggage-2cart"), preset("baggage-4cart")
+    return {
+        "baggage_2cart.xml": vehicle_spec_model(two),
+        "baggage_4cart.xml": vehicle_spec_model(four),
+        "fleet_3.xml": fleet_spec(two, side_by_side_poses(3, two), name="fleet_3"),
+    }
+
+
+def write_models(directory: Path = MODELS_DIR) -> list[Path]:
+    """(Re)write every generated model into `directory`; returns the paths written."""
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    for filename, model in generated_models().items():
+        path = directory / filename
+        path.write_text(model.to_xml())
+        written.append(path)
+    return written

@@ -1,0 +1,139 @@
+"""Read a vehicle's kinematic state from MjData, and write its commands (SPEC 6: ground truth at 50 Hz).
+
+Everything is found by name (`pj_mujoco.mjcf.VehicleNames`), nothing by geometry guesswork:
+
+    rear axle (x1, y1)   site v{i}/axle1, world frame [m]
+    axles                sites v{i}/axle0..axle{N+1}: the virtual axles of pj_core's `axle_positions` [m]
+    headings Θ0..ΘN      yaw of the segment bodies: tractor, cart0/drawbar, cart0/body, ... [rad]
+    speed v0             forward velocity of the tractor's rear-axle frame, mj_objectVelocity(mjOBJ_XBODY) [m/s]
+    steering φ           bicycle angle from the two knuckle angles, `actuation.bicycle_angle` [rad]
+
+A segment's heading is the yaw of its body's x axis, atan2(R[1,0], R[0,0]) of the body's world rotation:
+the body x axis of a drawbar points from its dolly axle to its hitch and that of a cart body from its rear
+axle to its turntable, which is Θj of the kinematic model (SPEC 3). The hitch's small pitch does not change
+the yaw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from pj_mujoco.actuation import ackermann_angles, bicycle_angle
+from pj_mujoco.mjcf import VehicleNames
+
+
+@dataclass(frozen=True)
+class VehicleHandles:
+    """Ids of one vehicle's named parts in a compiled model (`vehicle_handles`)."""
+
+    index: int
+    segment_bodies: tuple[int, ...]  # N+1 body ids, tractor first
+    axle_sites: tuple[int, ...]  # N+2 site ids, front axle of the tractor first
+    knuckle_qpos: tuple[int, int]  # qpos addresses of the left and right knuckle hinges
+    drive: int  # actuator ids
+    steer: tuple[int, int]
+    wheelbase: float  # l0 [m], from the axle sites
+    track: float  # front track [m], from the knuckle bodies
+
+    @property
+    def n_trailers(self) -> int:
+        return len(self.segment_bodies) - 1
+
+
+def _id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
+    index = mujoco.mj_name2id(model, kind, name)
+    if index < 0:
+        raise ValueError(f"the model has no {kind.name.removeprefix('mjOBJ_').lower()} named {name!r}")
+    return index
+
+
+def n_vehicles(model: mujoco.MjModel) -> int:
+    """How many vehicles v0, v1, ... the model holds."""
+    count = 0
+    while mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, VehicleNames(count).tractor()) >= 0:
+        count += 1
+    return count
+
+
+def vehicle_handles(model: mujoco.MjModel, index: int) -> VehicleHandles:
+    """Look up vehicle `index`'s segments, axle sites, knuckles and actuators by name."""
+    names = VehicleNames(index)
+    body, site = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_SITE
+    segments = [_id(model, body, names.segment_body(0))]
+    while mujoco.mj_name2id(model, body, names.segment_body(len(segments))) >= 0:
+        segments.append(mujoco.mj_name2id(model, body, names.segment_body(len(segments))))
+    sites = tuple(_id(model, site, names.axle(j)) for j in range(len(segments) + 1))
+    joint = mujoco.mjtObj.mjOBJ_JOINT
+    knuckles = [_id(model, joint, names.tractor(f"knuckle_{side}")) for side in ("left", "right")]
+    actuator = mujoco.mjtObj.mjOBJ_ACTUATOR
+    wheelbase = float(np.linalg.norm(model.site_pos[sites[0]] - model.site_pos[sites[1]]))
+    knuckle_bodies = [_id(model, body, names.tractor(f"knuckle_{side}")) for side in ("left", "right")]
+    track = float(np.linalg.norm(model.body_pos[knuckle_bodies[0]] - model.body_pos[knuckle_bodies[1]]))
+    return VehicleHandles(
+        index=index,
+        segment_bodies=tuple(segments),
+        axle_sites=sites,
+        knuckle_qpos=tuple(int(model.jnt_qposadr[j]) for j in knuckles),
+        drive=_id(model, actuator, names.drive),
+        steer=(_id(model, actuator, names.steer("left")), _id(model, actuator, names.steer("right"))),
+        wheelbase=wheelbase,
+        track=track,
+    )
+
+
+def fleet_handles(model: mujoco.MjModel) -> list[VehicleHandles]:
+    return [vehicle_handles(model, i) for i in range(n_vehicles(model))]
+
+
+@dataclass(frozen=True)
+class KinematicState:
+    """One vehicle's state in pj_core's terms (SPEC 3).
+
+    rear_axle  (2,)      (x1, y1) [m]
+    headings   (N+1,)    Θ0..ΘN [rad], each in (−π, π]
+    axles      (N+2, 2)  virtual axle positions, front axle of the tractor first [m]
+    speed      v0        [m/s] forward speed of the rear-axle centre
+    steering   φ         [rad] bicycle steering angle of the front wheels
+    """
+
+    rear_axle: np.ndarray
+    headings: np.ndarray
+    axles: np.ndarray
+    speed: float
+    steering: float
+
+
+def segment_headings(data: mujoco.MjData, handles: VehicleHandles) -> np.ndarray:
+    """Θ0..ΘN [rad]: yaw of every segment body's x axis."""
+    rotations = data.xmat[list(handles.segment_bodies)]
+    return np.arctan2(rotations[:, 3], rotations[:, 0])
+
+
+def read_state(model: mujoco.MjModel, data: mujoco.MjData, handles: VehicleHandles) -> KinematicState:
+    """The kinematic state after mj_forward / mj_step (positions are those of the last kinematics pass)."""
+    axles = data.site_xpos[list(handles.axle_sites), :2].copy()
+    velocity = np.zeros(6)
+    # mjOBJ_XBODY: the body frame (rear-axle centre), not the COM; result is [angular, linear], local frame.
+    mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_XBODY, handles.segment_bodies[0], velocity, 1)
+    left, right = (data.qpos[a] for a in handles.knuckle_qpos)
+    return KinematicState(
+        rear_axle=axles[1].copy(),
+        headings=segment_headings(data, handles),
+        axles=axles,
+        speed=float(velocity[3]),
+        steering=float(bicycle_angle(left, right)),
+    )
+
+
+def write_command(data: mujoco.MjData, handles: VehicleHandles, speed: float, steering: float) -> None:
+    """Set the drive servo to `speed` [m/s] and both knuckle servos to the Ackermann split of `steering` φ [rad].
+
+    The limits of the command (ramp, rate) belong to `actuation.CommandShaper`; MuJoCo clamps to ctrlrange.
+    """
+    left, right = ackermann_angles(steering, wheelbase=handles.wheelbase, track=handles.track)
+    data.ctrl[handles.drive] = speed
+    data.ctrl[handles.steer[0]] = left
+    data.ctrl[handles.steer[1]] = right

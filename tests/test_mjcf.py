@@ -1,0 +1,263 @@
+"""The MJCF generator, the vehicle specs and the `pj mjcf` / `pj view` commands (issue 3)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from pj_core.vehicle import axle_positions
+from pj_mujoco import mjcf, state
+from pj_mujoco.actuation import CommandShaper, ackermann_angles, bicycle_angle
+from pj_mujoco.commands import mjcf as mjcf_command
+from pj_mujoco.commands import view as view_command
+from pj_mujoco.vehicle_spec import (
+    PRESETS,
+    ActuatorLimits,
+    CartSpec,
+    FrictionSpec,
+    TractorSpec,
+    VehicleSpec,
+    kinematic_lengths,
+    preset,
+    to_hav_geometry,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def warnings_of(data: mujoco.MjData) -> dict[str, int]:
+    """Every MuJoCo warning that fired, by name."""
+    return {mujoco.mjtWarning(i).name: int(w.number) for i, w in enumerate(data.warning) if w.number}
+
+
+# ------------------------------------------------------------------------------------ every model
+
+
+@pytest.mark.parametrize("filename", sorted(mjcf.generated_models()))
+def test_every_generated_model_compiles_and_steps_two_seconds_without_warnings(filename):
+    model = mjcf.generated_models()[filename].compile()
+    data = mujoco.MjData(model)
+    for handles in state.fleet_handles(model):
+        state.write_command(data, handles, 2.0, 0.2)
+    while data.time < 2.0:
+        mujoco.mj_step(model, data)
+    assert warnings_of(data) == {}
+    assert np.all(np.isfinite(data.qpos))
+
+
+def test_models_directory_holds_exactly_what_the_generator_writes_now():
+    for filename, model in mjcf.generated_models().items():
+        path = REPO / "models" / filename
+        assert path.is_file(), f"{path} missing: run `pj mjcf --regenerate-models`"
+        assert path.read_text() == model.to_xml(), f"{path} is stale: run `pj mjcf --regenerate-models`"
+
+
+# ------------------------------------------------------------------------------------------ names
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_cart_has_a_hitch_and_a_turntable_joint(name):
+    spec = preset(name)
+    model = mjcf.fleet_spec(spec, mjcf.side_by_side_poses(2, spec)).compile()
+    for i in range(2):
+        names = mjcf.VehicleNames(i)
+        for k in range(spec.n_carts):
+            for joint in ("hitch", "hitch_pitch", "turntable"):
+                index = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, names.cart(k, joint))
+                assert index >= 0, names.cart(k, joint)
+                assert model.jnt_type[index] == mujoco.mjtJoint.mjJNT_HINGE
+                # Passive: no actuator drives it, and damping/armature keep it stable.
+                assert model.dof_damping[model.jnt_dofadr[index]] > 0
+                assert model.dof_armature[model.jnt_dofadr[index]] > 0
+    assert mjcf.VehicleNames(3).cart(2, "turntable") == "v3/cart2/turntable"
+
+
+def test_the_tractor_has_ackermann_knuckles_a_differential_and_three_actuators():
+    model = mjcf.vehicle_spec_model(preset("baggage-2cart")).compile()
+    names = mjcf.VehicleNames(0)
+    tendon = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, names.differential)
+    assert tendon >= 0
+    adr, num = model.tendon_adr[tendon], model.tendon_num[tendon]
+    assert list(model.wrap_prm[adr:adr + num]) == [0.5, 0.5]  # open differential
+    actuators = {model.actuator(i).name for i in range(model.nu)}
+    assert actuators == {names.drive, names.steer("left"), names.steer("right")}
+    steer = model.actuator(names.steer("left"))
+    assert model.actuator_ctrlspec[steer.id] == mujoco.mjtCtrlInput.mjINPUT_POS  # pid + slewmax: pos input only
+    assert model.actuator(names.drive).forcelimited[0] and steer.forcelimited[0]
+
+
+def test_contacts_are_only_between_wheels_and_ground():
+    model = mjcf.fleet_spec(preset("baggage-2cart"), [(0, 0, 0), (0.5, 0.3, 0.2)]).compile()  # overlapping
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    ground = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "ground")
+    pairs = {(int(c.geom1), int(c.geom2)) for c in data.contact[:data.ncon]}
+    assert pairs and all(ground in pair for pair in pairs)
+    assert data.ncon == 2 * 4 * 3  # two vehicles, 4 wheels on the tractor and on each of 2 carts
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_virtual_axle_site_is_where_pj_core_puts_that_axle(name):
+    spec = preset(name)
+    pose = (3.0, -2.0, 0.7)
+    model = mjcf.fleet_spec(spec, [pose]).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    handles = state.vehicle_handles(model, 0)
+    observed = state.read_state(model, data, handles)
+    geometry = to_hav_geometry(spec)
+    expected = axle_positions(np.array(pose[:2]), np.full(geometry.n_trailers + 1, pose[2]), geometry.lengths)
+    np.testing.assert_allclose(observed.axles, expected, atol=1e-9)  # built from the same numbers
+    np.testing.assert_allclose(observed.headings, pose[2], atol=1e-9)
+    assert handles.n_trailers == 2 * spec.n_carts
+    assert handles.wheelbase == pytest.approx(spec.tractor.wheelbase)
+    assert handles.track == pytest.approx(spec.tractor.track)
+
+
+def test_a_fleet_has_a_camera_a_light_and_goal_markers():
+    spec = preset("baggage-2cart")
+    poses = mjcf.side_by_side_poses(3, spec)
+    model = mjcf.fleet_spec(spec, poses, goals=[(20.0, 0.0, 0.0)] * 3).compile()
+    assert state.n_vehicles(model) == 3
+    assert mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, "overview") >= 0
+    assert model.nlight >= 1
+    for i in range(3):
+        assert mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, mjcf.VehicleNames(i).goal) >= 0
+    ys = sorted(p[1] for p in poses)
+    assert min(np.diff(ys)) > spec.tractor.body_size[1]  # side by side, not overlapping
+
+
+# -------------------------------------------------------------------------------------- the specs
+
+
+def test_each_cart_is_two_kinematic_trailers():
+    spec = preset("baggage-4cart")
+    lengths = kinematic_lengths(spec)
+    cart = spec.carts[0]
+    assert lengths == (spec.tractor.wheelbase,) + (cart.drawbar_length, cart.wheelbase) * 4
+    geometry = to_hav_geometry(spec)
+    assert geometry.n_trailers == 8
+    assert 1.5 <= spec.tractor.wheelbase <= 2.0 and 2.0 <= cart.wheelbase <= 3.0 and 1.0 <= cart.drawbar_length <= 1.5
+
+
+@pytest.mark.parametrize(
+    ("build", "field"),
+    [
+        (lambda: CartSpec(drawbar_length=-1.0), "CartSpec.drawbar_length"),
+        (lambda: TractorSpec(wheelbase=-1.8), "TractorSpec.wheelbase"),
+        (lambda: TractorSpec(mass=0.0), "TractorSpec.mass"),
+        (lambda: CartSpec(body_mass=0.0), "CartSpec.body_mass"),
+        (lambda: TractorSpec(steering_range=math.radians(95.0)), "TractorSpec.steering_range"),
+        (lambda: TractorSpec(steering_range=math.radians(80.0)), "TractorSpec.steering_range"),  # inner wheel > 90°
+        (lambda: CartSpec(turntable_limit=4.0), "CartSpec.turntable_limit"),
+        (lambda: ActuatorLimits(acceleration=0.0), "ActuatorLimits.acceleration"),
+        (lambda: FrictionSpec(sliding=-0.1), "FrictionSpec.sliding"),
+        (lambda: VehicleSpec(carts=(CartSpec(),) * 6), "VehicleSpec.carts"),
+        (lambda: TractorSpec(wheelbase=float("nan")), "TractorSpec.wheelbase"),
+    ],
+)
+def test_impossible_parameters_are_refused_with_a_message_naming_the_field(build, field):
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        build()
+
+
+def test_an_unknown_preset_is_refused_with_the_list_of_known_ones():
+    with pytest.raises(ValueError, match="baggage-2cart.*baggage-4cart"):
+        preset("baggage-9cart")
+
+
+# ------------------------------------------------------------------------------------- actuation
+
+
+def test_ackermann_puts_both_front_wheels_on_circles_about_one_centre():
+    wheelbase, track = 1.8, 1.15
+    phi = np.radians([-50.0, -20.0, -1e-6, 0.0, 3.0, 30.0, 50.0])
+    left, right = ackermann_angles(phi, wheelbase=wheelbase, track=track)
+    radius = wheelbase / np.tan(phi[phi != 0])
+    # The centre of turn sits on the rear-axle line at y = R: each wheel's normal must point at it.
+    np.testing.assert_allclose(np.tan(left[phi != 0]) * (radius - track / 2), wheelbase, rtol=1e-12)
+    np.testing.assert_allclose(np.tan(right[phi != 0]) * (radius + track / 2), wheelbase, rtol=1e-12)
+    assert np.all(np.abs(np.where(phi > 0, left, right)) >= np.abs(phi))  # the inner wheel turns more
+    np.testing.assert_allclose(bicycle_angle(left, right), phi, atol=1e-12)
+
+
+def test_the_command_shaper_ramps_speed_and_steering_at_their_limits():
+    limits = ActuatorLimits(acceleration=1.5, steering_rate=0.5)
+    shaper = CommandShaper(limits, phi_max=math.radians(50.0))
+    dt = 0.01
+    trace = np.array([shaper.step(4.0, 0.6, dt) for _ in range(400)])
+    assert np.max(np.diff(trace[:, 0])) == pytest.approx(1.5 * dt)
+    assert np.max(np.abs(np.diff(trace[:, 1]))) == pytest.approx(0.5 * dt)
+    assert trace[-1, 0] == 4.0 and trace[-1, 1] == pytest.approx(0.6)
+    assert trace[:, 0].max() <= limits.top_speed
+
+
+def test_a_steering_acceleration_limit_makes_the_rate_ramp_and_still_stops_on_target():
+    limits = ActuatorLimits(steering_rate=0.6, steering_acceleration=2.0)
+    shaper = CommandShaper(limits, phi_max=1.0)
+    dt = 0.005
+    phi = np.array([shaper.step(0.0, 0.5, dt)[1] for _ in range(1000)])
+    rate = np.diff(phi) / dt
+    assert np.max(np.abs(np.diff(rate))) <= 2.0 * dt + 1e-12
+    assert np.max(np.abs(rate)) <= 0.6 + 1e-12
+    assert phi[-1] == pytest.approx(0.5, abs=1e-12)
+    # Braking is planned on the discrete grid; what is left is an overshoot below one step's a·dt².
+    assert np.max(phi) - 0.5 <= 2.0 * dt * dt
+
+
+# ------------------------------------------------------------------------------------- commands
+
+
+def _command(*argv: str) -> int:
+    parser = argparse.ArgumentParser(prog="pj")
+    sub = parser.add_subparsers(dest="command", required=True)
+    mjcf_command.register(sub)
+    view_command.register(sub)
+    args = parser.parse_args(argv)
+    return args.run(args)
+
+
+def test_pj_mjcf_writes_a_fleet_that_loads(tmp_path):
+    out = tmp_path / "fleet.xml"
+    argv = ("mjcf", "--preset", "baggage-4cart", "--fleet", "2", "--hitch-offset", "0.4", "--out", str(out))
+    assert _command(*argv) == 0
+    model = mujoco.MjModel.from_xml_path(str(out))
+    assert state.n_vehicles(model) == 2
+    assert len(state.vehicle_handles(model, 1).segment_bodies) == 9
+
+
+def test_pj_mjcf_regenerates_models_into_a_folder(tmp_path):
+    assert _command("mjcf", "--regenerate-models", "--models-dir", str(tmp_path)) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(mjcf.generated_models())
+
+
+def test_pj_mjcf_refuses_an_unknown_preset_naming_the_known_ones():
+    with pytest.raises(ValueError, match="known presets: \\['baggage-2cart', 'baggage-4cart'\\]"):
+        _command("mjcf", "--preset", "tug", "--out", "unused.xml")
+
+
+def test_pj_view_renders_a_png_offscreen_or_fails_in_one_line(tmp_path):
+    out = tmp_path / "fleet.png"
+    script = ("import argparse, sys\n"
+              "from pj_mujoco.commands import view\n"
+              "p = argparse.ArgumentParser(); s = p.add_subparsers(); view.register(s)\n"
+              "a = p.parse_args(sys.argv[1:])\n"
+              "try:\n    sys.exit(a.run(a))\n"
+              "except ValueError as e:\n    print(f'pj view: error: {e}', file=sys.stderr); sys.exit(2)\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL")}
+    done = subprocess.run([sys.executable, "-c", script, "view", str(REPO / "models" / "fleet_3.xml"), "--png",
+                           str(out), "--width", "320", "--height", "240"], env=env, capture_output=True, text=True,
+                          timeout=120)
+    if done.returncode == 0:
+        assert out.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    else:
+        assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+        pytest.skip(f"no offscreen GL here: {done.stderr.strip()}")
