@@ -68,6 +68,7 @@ class Decision:
     rechecked_failed  (H,) the upsampled action failed the danger re-check; the best grid action ran
     cross_track_error, heading_error  (H,) signed e_P [m] and e_H [rad] of the path follower
     maps              name -> (H, n_v, n_φ), the six context maps (only with `with_maps=True`)
+    filtered          (H, n_v, n_φ) the filtered merged interest C_F (only with `with_maps=True`)
     """
 
     speed: np.ndarray
@@ -79,6 +80,7 @@ class Decision:
     cross_track_error: np.ndarray
     heading_error: np.ndarray
     maps: dict[str, np.ndarray] = field(default_factory=dict)
+    filtered: np.ndarray | None = None
 
 
 def pad_lengths(geometries: Sequence[HAVGeometry], fill: float = 1.0):
@@ -283,6 +285,8 @@ class PreventJack:
             cross_track_error=cross_track, heading_error=heading_error,
         )
         if with_maps:
+            decision.filtered = np.zeros((n, n_v, n_phi))
+            decision.filtered[index] = filtered
             for name, values in maps.items():
                 full = np.zeros((n, n_v, n_phi))
                 full[index] = values

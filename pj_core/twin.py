@@ -60,6 +60,10 @@ class RunResult:
     summary: dict[str, Any]
     trace: dict[str, np.ndarray]
     events: list[dict[str, Any]] = field(default_factory=list)
+    paths: list[dict[str, Any]] = field(default_factory=list)
+    """Each planned Dubins path: {"step", "hav", "xy": (M, 2)} (only with a trace)."""
+    context_maps: dict[str, Any] | None = None
+    """One HAV's merged maps over time: {"hav", "steps", "speeds", "steerings", "filtered", "blocked"}."""
 
     @property
     def outcome(self) -> str:
@@ -81,6 +85,173 @@ class FleetState:
         self.headings = np.repeat(np.array([h.start[2] for h in havs], dtype=float)[:, None], width, axis=1)
 
 
+class RunMonitor:
+    """Judges one run for any simulator: goals, arrival, safety events, outcome, trace and summary.
+
+    A simulator calls `observe` before each control step, `record` with the decision, and `judge` with
+    the state after the step; `judge` returns the outcome once the run is over (None while it goes on).
+    The twin and the MuJoCo scene share it, so both are judged by the same rules.
+    """
+
+    def __init__(self, scenario: Scenario, params: ControllerParams, run: RunParams, record_trace: bool = True,
+                 context_hav: int | None = None):
+        self.scenario, self.params, self.run_params = scenario, params, run
+        self.world = scenario.world
+        n = len(scenario.havs)
+        self.goals = np.array([h.goals for h in scenario.havs], dtype=float)  # (H, G, 3)
+        self.radii = np.array([h.geometry.collision_radius for h in scenario.havs])
+        self.stage = 0
+        self.arrived = np.zeros(n, dtype=bool)
+        self.reached = np.zeros(n, dtype=int)
+        self.distance = np.zeros(n)
+        self.driving_time = np.zeros(n)
+        self.jackknifed = np.zeros(n, dtype=bool)
+        self.was_blocked = np.zeros(n, dtype=bool)
+        self.overlapping: set[tuple[int, int]] = set()
+        self.chained: set[tuple[int, int]] = set()
+        self.counts = {"jackknife": 0, "collision": 0, "chain": 0, "replans": 0, "rechecks": 0, "blocked": 0}
+        self.events: list[dict[str, Any]] = []
+        self.record_trace = record_trace
+        width = 1 + scenario.max_trailers
+        self.log = _TraceLog(run.max_steps + 1 if record_trace else 1, n, width)
+        self.context_hav = context_hav
+        self.context_steps: list[int] = []
+        self.context_filtered: list[np.ndarray] = []
+        self.context_blocked: list[np.ndarray] = []
+        self.paths: list[dict[str, Any]] = []
+        self.steps = 0
+        self.outcome = "livelock"
+        self.started = time.perf_counter()
+
+    @property
+    def wants_maps(self) -> bool:
+        return self.context_hav is not None
+
+    def observe(self, state: FleetState) -> Observation:
+        """What the fleet observes now: positions, headings, current goals, who still drives."""
+        n = len(self.arrived)
+        return Observation(state.rear_axle.copy(), state.headings.copy(), self.goals[:, self.stage],
+                           np.full(n, self.stage), ~self.arrived)
+
+    def record(self, step: int, state: FleetState, decision: Decision, controller: PreventJack) -> None:
+        """Log the state and the decision taken from it."""
+        if self.record_trace:
+            self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived)
+        self.counts["replans"] += int(decision.replanned.sum())
+        self.counts["rechecks"] += int(decision.rechecked_failed.sum())
+        for i in np.flatnonzero(decision.replanned):
+            self.events.append({"step": step, "hav": int(i), "event": "replan"})
+            follower = controller.followers[i]
+            if self.record_trace and follower is not None:
+                self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
+        for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
+            self.counts["blocked"] += 1
+            self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
+        self.was_blocked = decision.moving_blocked
+        if self.wants_maps and decision.maps:
+            i = self.context_hav
+            self.context_steps.append(step)
+            self.context_filtered.append(decision.filtered[i].copy())
+            self.context_blocked.append(decision.blocked[i].copy())
+
+    def judge(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
+        """Book the step that led to `state` (driven: (H,) distance [m] each HAV covered in it)."""
+        dt, limit, world = self.params.dt, self.params.jackknife.limit, self.world
+        self.steps = step
+        self.distance += driven
+        self.driving_time += np.where(self.arrived, 0.0, dt)
+
+        # Safety: jackknife onsets, footprint and chain overlap onsets.
+        now_jackknifed = ((np.abs(articulation(state.headings)) > limit) & state.valid).any(axis=1)
+        for i in np.flatnonzero(now_jackknifed & ~self.jackknifed):
+            self.counts["jackknife"] += 1
+            self.events.append({"step": step, "hav": int(i), "event": "jackknife"})
+        self.jackknifed = now_jackknifed
+        pairs = metrics.overlapping_pairs(state.rear_axle, self.radii, world)
+        for pair in sorted(pairs - self.overlapping):
+            self.counts["collision"] += 1
+            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "collision"})
+        self.overlapping = pairs
+        chains = metrics.chain_pairs(pairs, state.rear_axle, state.headings, state.lengths,
+                                     state.n_segments, world) if pairs else set()
+        for pair in sorted(chains - self.chained):
+            self.counts["chain"] += 1
+            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
+        self.chained = chains
+
+        # Arrival and the next goal.
+        goal = self.goals[:, self.stage]
+        to_goal = world.distance(state.rear_axle, goal[:, :2])
+        heading_error = np.abs(wrap_angle(state.headings[:, 0] - goal[:, 2]))
+        newly = ~self.arrived & (to_goal <= self.run_params.arrival_distance) & (
+            heading_error <= self.run_params.arrival_heading)
+        for i in np.flatnonzero(newly):
+            self.events.append({"step": step, "hav": int(i), "event": f"arrived at goal {self.stage}"})
+        self.arrived |= newly
+        self.reached += newly
+        if self.arrived.all():
+            if self.stage + 1 < self.goals.shape[1]:
+                self.stage += 1
+                self.arrived[:] = False
+                return None
+            self.outcome = "success"
+            return self.outcome
+        if not decision.speed.any() and decision.moving_blocked[~self.arrived].all():
+            self.outcome = "deadlock"
+            return self.outcome
+        return None
+
+    def result(self, state: FleetState, controller: PreventJack, extra: dict[str, Any] | None = None) -> RunResult:
+        """The run's summary (the `pj twin --json` contract), trace and events."""
+        wall = time.perf_counter() - self.started
+        n = len(self.arrived)
+        if self.record_trace:
+            self.log.record(state, np.full(n, np.nan), np.full(n, np.nan), self.stage, self.arrived)
+        scenario, dt, step = self.scenario, self.params.dt, self.steps
+        planned = np.array([sum(lengths.values()) for lengths in controller.initial_path_lengths])
+        avg_speed = metrics.average_speed(self.distance, self.driving_time)
+        deviation = metrics.path_deviation(self.distance, planned)
+        complete = self.reached >= self.goals.shape[1]
+        summary = {
+            "outcome": self.outcome,
+            "steps": step,
+            "dt": dt,
+            "sim_time_s": step * dt,
+            "wall_time_s": wall,
+            "real_time_factor": step * dt / wall if wall > 0 else math.inf,
+            "jackknife_events": self.counts["jackknife"],
+            "collision_events": self.counts["collision"],
+            "chain_collision_events": self.counts["chain"],
+            "replans": self.counts["replans"],
+            "recheck_fallbacks": self.counts["rechecks"],
+            "blocked_events": self.counts["blocked"],
+            "affected_fraction": 0.0 if self.outcome == "success" else float(np.mean(~complete)),
+            "world": self.world.to_dict(),
+            "scenario": scenario.name,
+            "seed": scenario.seed,
+            "havs": [
+                {
+                    "lengths": list(hav.geometry.lengths),
+                    "radius": hav.geometry.collision_radius,
+                    "reached": int(self.reached[i]),
+                    "distance": float(self.distance[i]),
+                    "avg_speed": _finite_or_none(avg_speed[i]),
+                    "path_deviation": _finite_or_none(deviation[i]),
+                }
+                for i, hav in enumerate(scenario.havs)
+            ],
+            **(extra or {}),
+        }
+        trace = self.log.frame(self.world, state.n_segments, dt) if self.record_trace else {}
+        context = None
+        if self.context_steps:
+            grid = controller.grid
+            context = {"hav": self.context_hav, "steps": np.array(self.context_steps), "speeds": grid.speeds,
+                       "steerings": grid.steerings, "filtered": np.array(self.context_filtered),
+                       "blocked": np.array(self.context_blocked)}
+        return RunResult(summary=summary, trace=trace, events=self.events, paths=self.paths, context_maps=context)
+
+
 class Twin:
     """Runs one scenario in the kinematic twin.
 
@@ -93,133 +264,26 @@ class Twin:
         self.run_params = run or RunParams()
         self.controller = PreventJack([h.geometry for h in scenario.havs], self.params, scenario.world)
 
-    def run(self, on_step=None, record_trace: bool = True) -> RunResult:
+    def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:
         """Simulate until success, deadlock or the step cap.
 
-        on_step(k, decision) is called after each decision; record_trace=False skips the trace (studies).
+        on_step(k, decision) is called after each decision; record_trace=False skips the trace (studies);
+        context_hav keeps that HAV's merged context maps (C_F and B) for every step.
         """
-        scenario, world, dt = self.scenario, self.scenario.world, self.params.dt
-        limit = self.params.jackknife.limit
-        cap = self.run_params.max_steps
-        n = len(scenario.havs)
-        goals = np.array([h.goals for h in scenario.havs], dtype=float)  # (H, G, 3)
-        n_goals = goals.shape[1]
-        radii = np.array([h.geometry.collision_radius for h in scenario.havs])
-        state = FleetState(scenario)
+        monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
+        state = FleetState(self.scenario)
         self.controller.reset()
-
-        stage = 0
-        arrived = np.zeros(n, dtype=bool)
-        reached = np.zeros(n, dtype=int)
-        distance = np.zeros(n)
-        driving_time = np.zeros(n)
-        jackknifed = np.zeros(n, dtype=bool)
-        overlapping: set[tuple[int, int]] = set()
-        chained: set[tuple[int, int]] = set()
-        counts = {"jackknife": 0, "collision": 0, "chain": 0, "replans": 0, "rechecks": 0}
-        events: list[dict[str, Any]] = []
-        log = _TraceLog(cap + 1 if record_trace else 1, n, state.headings.shape[1])
-        outcome = "livelock"
-        started = time.perf_counter()
-
-        step = 0
-        while True:
-            if step >= cap:
-                break
-            goal_index = np.full(n, stage)
-            obs = Observation(state.rear_axle.copy(), state.headings.copy(), goals[:, stage], goal_index,
-                              ~arrived)
-            decision: Decision = self.controller.decide(obs)
+        dt = self.params.dt
+        for step in range(self.run_params.max_steps):
+            decision = self.controller.decide(monitor.observe(state), with_maps=monitor.wants_maps)
             if on_step is not None:
                 on_step(step, decision)
-            if record_trace:
-                log.record(step, state, decision.speed, decision.steering, stage, arrived)
-            counts["replans"] += int(decision.replanned.sum())
-            counts["rechecks"] += int(decision.rechecked_failed.sum())
-            for i in np.flatnonzero(decision.replanned):
-                events.append({"step": step, "hav": int(i), "event": "replan"})
-
+            monitor.record(step, state, decision, self.controller)
             state.rear_axle, state.headings = kinematics.step(state.rear_axle, state.headings, state.lengths,
                                                               decision.speed, decision.steering, dt)
-            distance += decision.speed * dt
-            driving_time += np.where(arrived, 0.0, dt)
-            step += 1
-
-            # Safety: jackknife onsets, footprint and chain overlap onsets.
-            now_jackknifed = ((np.abs(articulation(state.headings)) > limit) & state.valid).any(axis=1)
-            for i in np.flatnonzero(now_jackknifed & ~jackknifed):
-                counts["jackknife"] += 1
-                events.append({"step": step, "hav": int(i), "event": "jackknife"})
-            jackknifed = now_jackknifed
-            pairs = metrics.overlapping_pairs(state.rear_axle, radii, world)
-            for pair in sorted(pairs - overlapping):
-                counts["collision"] += 1
-                events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "collision"})
-            overlapping = pairs
-            chains = metrics.chain_pairs(pairs, state.rear_axle, state.headings, state.lengths,
-                                         state.n_segments, world) if pairs else set()
-            for pair in sorted(chains - chained):
-                counts["chain"] += 1
-                events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
-            chained = chains
-
-            # Arrival and the next goal.
-            to_goal = world.distance(state.rear_axle, goals[:, stage, :2])
-            heading_error = np.abs(wrap_angle(state.headings[:, 0] - goals[:, stage, 2]))
-            newly = ~arrived & (to_goal <= self.run_params.arrival_distance) & (
-                heading_error <= self.run_params.arrival_heading)
-            for i in np.flatnonzero(newly):
-                events.append({"step": step, "hav": int(i), "event": f"arrived at goal {stage}"})
-            arrived |= newly
-            reached += newly
-            if arrived.all():
-                if stage + 1 < n_goals:
-                    stage += 1
-                    arrived[:] = False
-                else:
-                    outcome = "success"
-                    break
-            elif not decision.speed.any() and decision.moving_blocked[~arrived].all():
-                outcome = "deadlock"
+            if monitor.judge(step + 1, state, decision, decision.speed * dt) is not None:
                 break
-
-        wall = time.perf_counter() - started
-        if record_trace:
-            log.record(step, state, np.full(n, np.nan), np.full(n, np.nan), stage, arrived)
-        planned = np.array([sum(lengths.values()) for lengths in self.controller.initial_path_lengths])
-        avg_speed = metrics.average_speed(distance, driving_time)
-        deviation = metrics.path_deviation(distance, planned)
-        complete = reached >= n_goals
-        summary = {
-            "outcome": outcome,
-            "steps": step,
-            "dt": dt,
-            "sim_time_s": step * dt,
-            "wall_time_s": wall,
-            "real_time_factor": step * dt / wall if wall > 0 else math.inf,
-            "jackknife_events": counts["jackknife"],
-            "collision_events": counts["collision"],
-            "chain_collision_events": counts["chain"],
-            "replans": counts["replans"],
-            "recheck_fallbacks": counts["rechecks"],
-            "affected_fraction": 0.0 if outcome == "success" else float(np.mean(~complete)),
-            "world": world.to_dict(),
-            "scenario": scenario.name,
-            "seed": scenario.seed,
-            "havs": [
-                {
-                    "lengths": list(hav.geometry.lengths),
-                    "radius": hav.geometry.collision_radius,
-                    "reached": int(reached[i]),
-                    "distance": float(distance[i]),
-                    "avg_speed": _finite_or_none(avg_speed[i]),
-                    "path_deviation": _finite_or_none(deviation[i]),
-                }
-                for i, hav in enumerate(scenario.havs)
-            ],
-        }
-        trace = log.frame(world, state.n_segments, dt) if record_trace else {}
-        return RunResult(summary=summary, trace=trace, events=events)
+        return monitor.result(state, self.controller)
 
 
 def _finite_or_none(value) -> float | None:
@@ -237,7 +301,7 @@ class _TraceLog:
         self.goal = np.empty((capacity, n), dtype=np.int16)
         self.arrived = np.empty((capacity, n), dtype=bool)
 
-    def record(self, step, state: FleetState, speed, steering, stage, arrived) -> None:
+    def record(self, state: FleetState, speed, steering, stage, arrived) -> None:
         k = self.rows
         self.xy[k] = state.rear_axle
         self.headings[k] = state.headings
