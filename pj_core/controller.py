@@ -67,6 +67,9 @@ class Decision:
     replanned         (H,) a new Dubins path was planned this step (new goal or e_P > e_P^max)
     rechecked_failed  (H,) the upsampled action failed the danger re-check; the best grid action ran
     cross_track_error, heading_error  (H,) signed e_P [m] and e_H [rad] of the path follower
+    goal_steering     (H,) φ_C, the steering the goal attraction wants [rad]
+    evading           (H,) an evasive decision: another HAV is within reach of the evade rollouts and the
+                      executed steering departs from φ_C by more than one upsampled steering cell
     maps              name -> (H, n_v, n_φ), the six context maps (only with `with_maps=True`)
     filtered          (H, n_v, n_φ) the filtered merged interest C_F (only with `with_maps=True`)
     """
@@ -79,6 +82,8 @@ class Decision:
     rechecked_failed: np.ndarray
     cross_track_error: np.ndarray
     heading_error: np.ndarray
+    goal_steering: np.ndarray
+    evading: np.ndarray
     maps: dict[str, np.ndarray] = field(default_factory=dict)
     filtered: np.ndarray | None = None
 
@@ -225,7 +230,8 @@ class PreventJack:
         positions, radii, world = obs.rear_axle, self.radii, self.world
         gap = self._gaps(obs, index)  # (k, H) current separations g = ‖p_i − p_h‖ − d_{i,h}, inf to oneself
         may_collide = bool((gap <= params.collision.lookahead).any())
-        may_evade = bool((gap < params.evade.band + params.evade.lookahead).any())
+        neighbour_near = (gap < params.evade.band + params.evade.lookahead).any(axis=1)  # (k,)
+        may_evade = bool(neighbour_near.any())
         samples = self._rollouts(obs, index) if (may_collide or may_evade) else None
         K = len(self.collision_distances)
 
@@ -277,12 +283,16 @@ class PreventJack:
         out_blocked[index] = blocked
         out_failed = np.zeros(n, dtype=bool)
         out_failed[index] = failed
+        cell = 2 * params.grid.phi_max / (params.grid.n_phi_int - 1)
+        out_evading = np.zeros(n, dtype=bool)
+        out_evading[index] = neighbour_near & (np.abs(steering - target[index]) > cell)
         self.last_speed = out_speed
         decision = Decision(
             speed=out_speed, steering=out_steering, blocked=out_blocked,
             moving_blocked=out_blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active,
             replanned=replanned, rechecked_failed=out_failed,
-            cross_track_error=cross_track, heading_error=heading_error,
+            cross_track_error=cross_track, heading_error=heading_error, goal_steering=target,
+            evading=out_evading,
         )
         if with_maps:
             decision.filtered = np.zeros((n, n_v, n_phi))

@@ -79,9 +79,14 @@ class GoalParams:
     sigma_phi          σ_φ      [rad]   width of the interest Gaussian in steering
     sigma_v            σ_v      [m/s]   width of the interest Gaussian in speed
     weight             w        [-]     weight in the interest sum
-    heading_reference  -                "lookahead": e_H = Θ^P − Θ0, the paper's eq. 7; "chord": the path
-                                        heading at s_C + l_C/2, the bearing of the chord to p_P on an arc
-                                        (pj_core.path_follow explains the difference)
+    heading_reference  -                "chord" (default): the path heading at s_C + l_C/2, which on an arc
+                                        is the bearing of the chord to p_P, as in classic pure pursuit
+                                        (Snider 2009, the paper's reference for eq. 9); "lookahead": the
+                                        literal eq. 7, e_H = Θ^P − Θ0, which on an arc of radius R asks for
+                                        atan(2 l0 / R), twice the needed curvature (pj_core.path_follow).
+                                        With "lookahead", 2 of 100 single-HAV runs livelock (both one long
+                                        truck with one short trailer, where atan(2 l0/R) > φ^max); with
+                                        "chord" 100 of 100 succeed. Preset "paper-eq7" restores eq. 7.
     """
 
     lookahead_factor: float = 0.2
@@ -90,7 +95,7 @@ class GoalParams:
     sigma_phi: float = 1.0
     sigma_v: float = 2.0
     weight: float = 1.0
-    heading_reference: str = "lookahead"
+    heading_reference: str = "chord"
 
     def __post_init__(self) -> None:
         _require(self.heading_reference in ("lookahead", "chord"), "GoalParams", "heading_reference",

@@ -106,6 +106,7 @@ class Scenario:
     havs   (H,) HAVTask   at least one; every HAV has the same number of goals (≥ 1)
     name   -              label
     seed   -              the seed of `random_scenario` that made it, None for hand-crafted ones
+    description  -        free text: what the scenario is for
 
     Checked when built: poses finite, and no potential collision (eq. 5, ‖p_i − p_h‖ ≤ d_i + d_h)
     among the starts, nor among the goals of the same index.
@@ -115,6 +116,7 @@ class Scenario:
     havs: tuple[HAVTask, ...]
     name: str = ""
     seed: int | None = None
+    description: str = ""
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, World):
@@ -222,6 +224,8 @@ class Scenario:
     def to_dict(self) -> dict[str, Any]:
         """The file form (module docstring): headings in degrees, plain JSON types."""
         data: dict[str, Any] = {"name": self.name}
+        if self.description:
+            data["description"] = self.description
         if self.seed is not None:
             data["seed"] = self.seed
         data["world"] = self.world.to_dict()
@@ -234,8 +238,9 @@ class Scenario:
 
         resolve_preset: turns a preset name into lengths, for HAVs that give "preset" but no "lengths".
         """
-        _check_keys(data, "scenario", required=("world", "havs"), optional=("name", "seed"))
+        _check_keys(data, "scenario", required=("world", "havs"), optional=("name", "seed", "description"))
         name = _string(data.get("name", ""), "name")
+        description = _string(data.get("description", ""), "description")
         seed = data.get("seed")
         if seed is not None and not (isinstance(seed, int) and not isinstance(seed, bool)):
             raise ValueError(f"seed must be an integer or null; got {seed!r}")
@@ -244,7 +249,7 @@ class Scenario:
         if not isinstance(havs_data, list) or not havs_data:
             raise ValueError(f"havs must be a non-empty list of HAVs; got {havs_data!r}")
         havs = tuple(_hav_from_dict(hav, f"havs[{i}]", resolve_preset) for i, hav in enumerate(havs_data))
-        return cls(world=world, havs=havs, name=name, seed=seed)
+        return cls(world=world, havs=havs, name=name, seed=seed, description=description)
 
 
 def save_scenario(scenario: Scenario, path: str | Path) -> None:

@@ -11,7 +11,9 @@ stays an obstacle. When all HAVs have arrived, all get their next goal. A run en
     livelock  the step cap was reached
 
 The trace (`RunResult.trace`) has one row per (step, HAV), the state before the step and the command
-executed from it; the last step's row holds the final state with NaN commands. It is a dict of equal-length
+executed from it; the last step's row holds the final state with NaN commands. Besides the contract
+columns it has `phi_goal` (φ_C, the goal attraction's steering) and `evading` (an evasive decision, see
+`pj_core.controller.Decision`). It is a dict of equal-length
 numpy columns (pj_core stays numpy/scipy only): ``pandas.DataFrame(result.trace)`` makes it a table.
 """
 
@@ -136,7 +138,8 @@ class RunMonitor:
     def record(self, step: int, state: FleetState, decision: Decision, controller: PreventJack) -> None:
         """Log the state and the decision taken from it."""
         if self.record_trace:
-            self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived)
+            self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived,
+                            decision.goal_steering, decision.evading)
         self.counts["replans"] += int(decision.replanned.sum())
         self.counts["rechecks"] += int(decision.rechecked_failed.sum())
         for i in np.flatnonzero(decision.replanned):
@@ -206,7 +209,8 @@ class RunMonitor:
         wall = time.perf_counter() - self.started
         n = len(self.arrived)
         if self.record_trace:
-            self.log.record(state, np.full(n, np.nan), np.full(n, np.nan), self.stage, self.arrived)
+            nan = np.full(n, np.nan)
+            self.log.record(state, nan, nan, self.stage, self.arrived, nan, np.zeros(n, dtype=bool))
         scenario, dt, step = self.scenario, self.params.dt, self.steps
         planned = np.array([sum(lengths.values()) for lengths in controller.initial_path_lengths])
         avg_speed = metrics.average_speed(self.distance, self.driving_time)
@@ -300,9 +304,12 @@ class _TraceLog:
         self.command = np.empty((capacity, n, 2))
         self.goal = np.empty((capacity, n), dtype=np.int16)
         self.arrived = np.empty((capacity, n), dtype=bool)
+        self.goal_steering = np.empty((capacity, n))
+        self.evading = np.empty((capacity, n), dtype=bool)
 
-    def record(self, state: FleetState, speed, steering, stage, arrived) -> None:
+    def record(self, state: FleetState, speed, steering, stage, arrived, goal_steering, evading) -> None:
         k = self.rows
+        self.goal_steering[k], self.evading[k] = goal_steering, evading
         self.xy[k] = state.rear_axle
         self.headings[k] = state.headings
         self.command[k, :, 0], self.command[k, :, 1] = speed, steering
@@ -331,4 +338,6 @@ class _TraceLog:
         columns["phi"] = self.command[:k, :, 1].reshape(-1)
         columns["goal"] = self.goal[:k].reshape(-1).astype(np.int64)
         columns["arrived"] = self.arrived[:k].reshape(-1)
+        columns["phi_goal"] = self.goal_steering[:k].reshape(-1)
+        columns["evading"] = self.evading[:k].reshape(-1)
         return columns

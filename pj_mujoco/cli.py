@@ -14,7 +14,7 @@ import argparse
 import importlib
 import sys
 
-COMMANDS = ("twin", "mjcf", "view")
+COMMANDS = ("twin", "mjcf", "view", "compare", "sweep")
 """Subcommand modules, in the order `pj --help` lists them."""
 
 

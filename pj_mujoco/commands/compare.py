@@ -1,0 +1,100 @@
+"""`pj compare`: one scenario in the kinematic twin and in MuJoCo, and how far the paths diverge.
+
+    pj compare --scenario three-havs --out out/three-havs
+    pj compare --scenario my_scene.json --accel 2 --out out/mine
+
+Writes summary.parquet (per HAV), physics_trace.parquet, twin_trace.parquet, run.json and
+recording.rrd into --out, prints the per-HAV table and how to open the recording.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def add_physics_arguments(parser) -> None:
+    """Options shared by `pj compare` and `pj sweep`."""
+    parser.add_argument("--scenario", default="three-havs",
+                        help="shipped scenario name (three-havs, ten-havs) or a scenario JSON file")
+    parser.add_argument("--params", default="baggage-tractor",
+                        help="controller preset name or JSON file (default baggage-tractor: the baseline with "
+                             "a one-wheelbase lookahead, see pj_core/data/presets/baggage-tractor.json)")
+    parser.add_argument("--max-steps", type=int, default=8000, help="control-step cap (default 8000)")
+    parser.add_argument("--timestep", type=float, default=0.01, help="MuJoCo timestep [s] (default 0.01)")
+    parser.add_argument("--out", required=True, help="output folder")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("compare", help="run a scenario in the twin and in MuJoCo and compare",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_physics_arguments(parser)
+    parser.add_argument("--accel", type=float, default=None,
+                        help="longitudinal acceleration limit [m/s²] (default: the vehicle preset's; inf = none)")
+    parser.add_argument("--steer-rate", type=float, default=None,
+                        help="steering-rate limit [deg/s] (default: the vehicle preset's)")
+    parser.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps are logged")
+    parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from pj_core.params import load_preset
+    from pj_core.twin import RunParams
+    from pj_mujoco import compare, scenarios
+    from pj_mujoco.scene import PhysicsParams
+
+    scenario = scenarios.load(args.scenario)
+    out = Path(args.out)
+    check_writable(out)
+    if not 0 <= args.context_hav < len(scenario.havs):
+        raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
+    steer_rate = None if args.steer_rate is None else math.radians(args.steer_rate)
+    physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate)
+    result = compare.compare(scenario, load_preset(args.params), RunParams(max_steps=args.max_steps), physics,
+                             context_hav=args.context_hav)
+    paths = compare.write(result, out, recording=not args.no_recording)
+    print(format_comparison(result))
+    for name, path in paths.items():
+        print(f"{name:>14}: {path}")
+    if "recording" in paths:
+        print(f"\nopen the recording with:  rerun {paths['recording']}")
+    if result.physics_error:
+        print(f"\nphysics stopped early: {result.physics_error}")
+        return 1
+    return 0
+
+
+def check_writable(out) -> None:
+    """Create the output folder, or fail with one line saying why."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as error:
+        raise PermissionError(f"cannot write to output folder {str(out)!r}: {error.strerror}") from None
+
+
+def format_comparison(result) -> str:
+    run = result.run_summary()
+    physics = result.physics.summary
+    lines = [
+        f"scenario  {result.scenario.name}: twin {run['twin_outcome']} after {run['twin_steps']} steps, "
+        f"physics {run['physics_outcome']} after {run['physics_steps']} steps "
+        f"({physics['real_time_factor']:.1f}x real time)",
+        f"physics safety  {physics['jackknife_events']} jackknife, {physics['collision_events']} footprint and "
+        f"{physics['chain_collision_events']} chain collisions",
+        "",
+    ]
+    columns = ["hav", "name", "mean_error_m", "max_error_m", "rms_error_m", "frechet_m", "frechet_common_m",
+               "arc_error_mean_m", "heading_error_mean_deg", "arrival_delay_s", "first_evasion_difference_step",
+               "twin_reached", "physics_reached"]
+    lines.append(result.per_hav[columns].to_string(index=False, float_format=lambda v: f"{v:.2f}"))
+    events = [e for e in result.physics.events if e["event"] in ("jackknife", "collision", "chain_collision")]
+    for event in events[:10]:
+        other = f" and HAV {event['other']}" if "other" in event else ""
+        lines.append(f"physics {event['event']} at step {event['step']}: HAV {event['hav']}{other}")
+    return "\n".join(lines)

@@ -1,0 +1,217 @@
+"""The physics scene: a scenario's fleet in MuJoCo, driven by the same Prevent-Jack controller (SPEC 6).
+
+Three clocks, as on a real vehicle:
+
+    physics      every `timestep` (10 ms by default)  mj_step; the command shaper ramps v and φ toward the
+                                                      controller's reference (acceleration, steering rate)
+    sensing      50 Hz                                ground truth sampled: rear axles (midpoints of the wheel
+                                                      centres, sites v{i}/axle1) and segment headings
+    control      20 Hz (Δt of the controller)         PreventJack decides from the latest 50 Hz sample
+
+The run is judged by the twin's `RunMonitor` on the true state at every control step, so both simulators
+produce the same summary and trace. Headings are unwrapped over time (MuJoCo gives them in (−π, π]) so
+that the physics trace has continuous headings like the twin's.
+
+A model that blows up (NaN in the state, or a MuJoCo warning such as a bad solver state) stops the run with
+`PhysicsDiverged`, which names the step and what went wrong and carries the result computed so far.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from pj_core.controller import PreventJack
+from pj_core.params import ControllerParams
+from pj_core.scenario import Scenario
+from pj_core.twin import FleetState, RunMonitor, RunParams, RunResult
+from pj_core.vehicle import wrap_angle
+from pj_mujoco.actuation import ackermann_angles
+from pj_mujoco.mjcf import fleet_spec
+from pj_mujoco.state import fleet_handles
+from pj_mujoco.vehicle_spec import VehicleSpec, kinematic_lengths, preset
+
+
+@dataclass(frozen=True)
+class PhysicsParams:
+    """How the physics scene runs.
+
+    timestep        [s]      MuJoCo step; 10 ms is the largest at which the open-loop step responses stay
+                             within 5 % of their limits (docs/physics_model.md)
+    sample_rate     [Hz]     ground-truth sampling rate the controller sees
+    acceleration    [m/s²]   longitudinal acceleration limit; None keeps the vehicle preset's, inf = none
+    steering_rate   [rad/s]  steering-rate limit; None keeps the preset's, inf = none
+    """
+
+    timestep: float = 0.01
+    sample_rate: float = 50.0
+    acceleration: float | None = None
+    steering_rate: float | None = None
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.timestep) and self.timestep > 0):
+            raise ValueError(f"PhysicsParams.timestep must be > 0 s; got {self.timestep!r}")
+        if not self.sample_rate > 0:
+            raise ValueError(f"PhysicsParams.sample_rate must be > 0 Hz; got {self.sample_rate!r}")
+        for name in ("acceleration", "steering_rate"):
+            value = getattr(self, name)
+            if value is not None and not value > 0:
+                raise ValueError(f"PhysicsParams.{name} must be > 0 (inf = no limit) or None; got {value!r}")
+
+
+class PhysicsDiverged(RuntimeError):
+    """The MuJoCo model blew up; `partial` holds the run up to the last good control step."""
+
+    def __init__(self, message: str, partial: RunResult):
+        super().__init__(message)
+        self.partial = partial
+
+
+def vehicle_specs(scenario: Scenario, default: str = "baggage-2cart") -> list[VehicleSpec]:
+    """The physical vehicle of each HAV: its `preset`, checked against the HAV's kinematic lengths."""
+    specs = []
+    for i, hav in enumerate(scenario.havs):
+        spec = preset(hav.preset or default)
+        lengths = kinematic_lengths(spec)
+        if not np.allclose(lengths, hav.geometry.lengths, atol=1e-9):
+            raise ValueError(
+                f"havs[{i}] ({hav.name or i}): lengths {list(hav.geometry.lengths)} do not match the "
+                f"kinematic lengths {list(lengths)} of vehicle preset {hav.preset or default!r}")
+        specs.append(spec)
+    return specs
+
+
+class _Shaper:
+    """The command shaper of `pj_mujoco.actuation.CommandShaper`, vectorized over the fleet.
+
+    v_cmd moves toward v_ref by at most a_max·dt (exact, SPEC 9); φ_cmd toward φ_ref at most at the
+    steering rate. (The scalar shaper's optional steering-acceleration limit is not used here.)
+    """
+
+    def __init__(self, top_speed, phi_max, acceleration, steering_rate):
+        self.top_speed, self.phi_max = np.asarray(top_speed), phi_max
+        self.acceleration, self.steering_rate = np.asarray(acceleration), np.asarray(steering_rate)
+        self.speed = np.zeros(len(self.top_speed))
+        self.phi = np.zeros(len(self.top_speed))
+
+    def step(self, v_ref, phi_ref, dt: float):
+        v_ref = np.clip(v_ref, 0.0, self.top_speed)
+        phi_ref = np.clip(phi_ref, -self.phi_max, self.phi_max)
+        dv = self.acceleration * dt
+        self.speed = self.speed + np.clip(v_ref - self.speed, -dv, dv)
+        dphi = self.steering_rate * dt
+        self.phi = self.phi + np.clip(phi_ref - self.phi, -dphi, dphi)
+        return self.speed, self.phi
+
+
+class PhysicsScene:
+    """One scenario in MuJoCo: the fleet, the sensors, the controller and the judge.
+
+    scenario: HAVs with `preset` names of physical vehicles (plane world); params: the controller's
+    parameters (the same as the twin's); run: judging and the step cap; physics: timestep and limits.
+    """
+
+    def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
+                 physics: PhysicsParams | None = None, specs: Sequence[VehicleSpec] | None = None):
+        if scenario.world.is_torus:
+            raise ValueError(f"scenario {scenario.name!r}: the physics scene needs a plane world, not a torus")
+        self.scenario = scenario
+        self.params = params or ControllerParams()
+        self.run_params = run or RunParams()
+        self.physics = physics or PhysicsParams()
+        self.specs = list(specs) if specs is not None else vehicle_specs(scenario)
+        dt, timestep = self.params.dt, self.physics.timestep
+        self.substeps = round(dt / timestep)
+        self.sample_every = round(1.0 / (self.physics.sample_rate * timestep))
+        if abs(self.substeps * timestep - dt) > 1e-9 or self.sample_every < 1:
+            raise ValueError(f"PhysicsParams.timestep {timestep!r} s must divide the control step {dt} s and "
+                             f"the sampling period {1 / self.physics.sample_rate} s")
+        goals = [hav.goals[0] for hav in scenario.havs]
+        self.spec = fleet_spec(self.specs, [hav.start for hav in scenario.havs], goals, timestep=timestep,
+                               name=scenario.name or "scene")
+        self.model = self.spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.handles = fleet_handles(self.model)
+        self.segment_bodies = [np.array(h.segment_bodies) for h in self.handles]
+        self.rear_axle_sites = np.array([h.axle_sites[1] for h in self.handles])
+        self.controller = PreventJack([hav.geometry for hav in scenario.havs], self.params, scenario.world)
+
+    def _shaper(self) -> _Shaper:
+        limits = [spec.actuators for spec in self.specs]
+        acceleration = [self.physics.acceleration or lim.acceleration for lim in limits]
+        steering_rate = [self.physics.steering_rate or lim.steering_rate for lim in limits]
+        return _Shaper([lim.top_speed for lim in limits], self.params.grid.phi_max, acceleration, steering_rate)
+
+    def _sense(self, state: FleetState) -> None:
+        """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading."""
+        xmat = self.data.xmat
+        state.rear_axle = self.data.site_xpos[self.rear_axle_sites, :2].copy()
+        for i, bodies in enumerate(self.segment_bodies):
+            yaw = np.arctan2(xmat[bodies, 3], xmat[bodies, 0])
+            previous = state.headings[i, : len(bodies)]
+            state.headings[i, : len(bodies)] = previous + wrap_angle(yaw - previous)
+
+    def _command(self, speed, steering) -> None:
+        ctrl = self.data.ctrl
+        for i, handles in enumerate(self.handles):
+            left, right = ackermann_angles(steering[i], wheelbase=handles.wheelbase, track=handles.track)
+            ctrl[handles.drive] = speed[i]
+            ctrl[handles.steer[0]] = left
+            ctrl[handles.steer[1]] = right
+
+    def _check(self, step: int) -> str | None:
+        """What went wrong in the physics, if anything (NaN state or a MuJoCo warning)."""
+        data = self.data
+        if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+            return "NaN or inf in the MuJoCo state (qpos/qvel)"
+        for i, warning in enumerate(data.warning):
+            if warning.number > 0:
+                return f"MuJoCo warning {mujoco.mjtWarning(i).name} (info {warning.lastinfo})"
+        return None
+
+    def run(self, record_trace: bool = True, context_hav: int | None = None, on_step=None) -> RunResult:
+        """Simulate until success, deadlock or the step cap; raises PhysicsDiverged if the model blows up."""
+        model, data = self.model, self.data
+        mujoco.mj_resetData(model, data)
+        mujoco.mj_forward(model, data)
+        monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
+        truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
+        self._sense(truth)
+        self._sense(sensed)
+        shaper = self._shaper()
+        self.controller.reset()
+        timestep, physics_steps = self.physics.timestep, 0
+        self.timing = {"physics_s": 0.0, "controller_s": 0.0}
+        for step in range(self.run_params.max_steps):
+            started = time.perf_counter()
+            decision = self.controller.decide(monitor.observe(sensed), with_maps=monitor.wants_maps)
+            self.timing["controller_s"] += time.perf_counter() - started
+            if on_step is not None:
+                on_step(step, decision)
+            monitor.record(step, truth, decision, self.controller)
+            before = truth.rear_axle
+            started = time.perf_counter()
+            for _ in range(self.substeps):
+                self._command(*shaper.step(decision.speed, decision.steering, timestep))
+                mujoco.mj_step(model, data)
+                physics_steps += 1
+                if physics_steps % self.sample_every == 0:
+                    self._sense(sensed)
+            self.timing["physics_s"] += time.perf_counter() - started
+            problem = self._check(step)
+            if problem is not None:
+                partial = monitor.result(truth, self.controller, extra={"simulator": "physics",
+                                                                        "error": problem})
+                raise PhysicsDiverged(f"physics diverged in control step {step} (t = {step * self.params.dt:.2f} s):"
+                                      f" {problem}", partial)
+            self._sense(truth)
+            driven = np.hypot(*(truth.rear_axle - before).T)
+            if monitor.judge(step + 1, truth, decision, driven) is not None:
+                break
+        extra = {"simulator": "physics", "timestep": timestep, **self.timing}
+        return monitor.result(truth, self.controller, extra=extra)

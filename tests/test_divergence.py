@@ -1,0 +1,62 @@
+"""Divergence measures of the comparison harness (pj_core.divergence)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pj_core import divergence
+
+
+def line(n, speed=1.0, offset=0.0):
+    t = np.arange(n, dtype=float)
+    return np.column_stack([speed * t, np.full(n, offset)])
+
+
+def test_the_frechet_distance_of_parallel_lines_is_their_offset():
+    assert divergence.discrete_frechet(line(50), line(50, offset=2.0)) == pytest.approx(2.0)
+
+
+def test_the_frechet_distance_ignores_timing_but_the_time_aligned_error_does_not():
+    slow = np.column_stack([np.linspace(0, 49, 200), np.zeros(200)])  # same line, four times the samples
+    fast = line(50)
+    assert divergence.discrete_frechet(slow, fast) <= 0.5  # at most half the coarse spacing
+    assert divergence.time_aligned_error(slow, fast).max() > 30
+
+
+def test_the_frechet_distance_matches_a_plain_recursive_definition():
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(size=(9, 2)), rng.normal(size=(7, 2))
+
+    def reference(i, j, memo={}):  # noqa: B006 - a memo for this one pair
+        if (i, j) in memo:
+            return memo[(i, j)]
+        d = float(np.linalg.norm(a[i] - b[j]))
+        if i == 0 and j == 0:
+            value = d
+        elif i == 0:
+            value = max(reference(0, j - 1), d)
+        elif j == 0:
+            value = max(reference(i - 1, 0), d)
+        else:
+            value = max(min(reference(i - 1, j), reference(i, j - 1), reference(i - 1, j - 1)), d)
+        memo[(i, j)] = value
+        return value
+
+    assert divergence.discrete_frechet(a, b) == pytest.approx(reference(8, 6))
+
+
+def test_arc_length_error_is_zero_for_the_same_path_driven_at_another_speed():
+    t = np.linspace(0, math.pi, 400)
+    arc = np.column_stack([10 * np.cos(t), 10 * np.sin(t)])
+    slower = arc[np.clip((np.arange(900) * 0.45).astype(int), 0, 399)]  # lingers, then follows the same arc
+    assert divergence.arc_length_error(arc, slower, spacing=0.25).max() < 0.1
+
+
+def test_heading_error_wraps_around_pi():
+    assert divergence.heading_error([math.pi - 0.1], [-math.pi + 0.1])[0] == pytest.approx(0.2)
+
+
+def test_first_difference_finds_the_first_disagreement():
+    assert divergence.first_difference([0, 0, 1, 1], [0, 0, 0, 1]) == 2
+    assert divergence.first_difference([0, 1], [0, 1, 0]) is None
