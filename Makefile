@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/pj twin --havs 5 --density 0.12 --world torus --seed 7 --max-steps 10000
+	$(VENV)/bin/pj compare --scenario three-havs --out out/three-havs
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .

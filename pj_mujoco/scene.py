@@ -78,7 +78,7 @@ def vehicle_specs(scenario: Scenario, default: str = "baggage-2cart") -> list[Ve
     for i, hav in enumerate(scenario.havs):
         spec = preset(hav.preset or default)
         lengths = kinematic_lengths(spec)
-        if not np.allclose(lengths, hav.geometry.lengths, atol=1e-9):
+        if len(lengths) != len(hav.geometry.lengths) or not np.allclose(lengths, hav.geometry.lengths, atol=1e-9):
             raise ValueError(
                 f"havs[{i}] ({hav.name or i}): lengths {list(hav.geometry.lengths)} do not match the "
                 f"kinematic lengths {list(lengths)} of vehicle preset {hav.preset or default!r}")
@@ -137,8 +137,16 @@ class PhysicsScene:
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
         self.handles = fleet_handles(self.model)
-        self.segment_bodies = [np.array(h.segment_bodies) for h in self.handles]
+        # Index arrays for reading and writing the whole fleet at once.
+        self.segment_bodies = np.concatenate([h.segment_bodies for h in self.handles])
+        self.segment_slots = tuple(np.concatenate(
+            [np.stack([np.full(len(h.segment_bodies), i), np.arange(len(h.segment_bodies))])
+             for i, h in enumerate(self.handles)], axis=1))  # (vehicle, segment) of each segment body
         self.rear_axle_sites = np.array([h.axle_sites[1] for h in self.handles])
+        self.drive_actuators = np.array([h.drive for h in self.handles])
+        self.steer_actuators = np.array([h.steer for h in self.handles]).T  # (2, H): left, right
+        self.wheelbases = np.array([h.wheelbase for h in self.handles])
+        self.tracks = np.array([h.track for h in self.handles])
         self.controller = PreventJack([hav.geometry for hav in scenario.havs], self.params, scenario.world)
 
     def _shaper(self) -> _Shaper:
@@ -149,29 +157,28 @@ class PhysicsScene:
 
     def _sense(self, state: FleetState) -> None:
         """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading."""
-        xmat = self.data.xmat
+        rotation = self.data.xmat[self.segment_bodies]
+        yaw = np.arctan2(rotation[:, 3], rotation[:, 0])  # heading of each segment body's x axis
         state.rear_axle = self.data.site_xpos[self.rear_axle_sites, :2].copy()
-        for i, bodies in enumerate(self.segment_bodies):
-            yaw = np.arctan2(xmat[bodies, 3], xmat[bodies, 0])
-            previous = state.headings[i, : len(bodies)]
-            state.headings[i, : len(bodies)] = previous + wrap_angle(yaw - previous)
+        previous = state.headings[self.segment_slots]
+        state.headings[self.segment_slots] = previous + wrap_angle(yaw - previous)
 
     def _command(self, speed, steering) -> None:
+        left, right = ackermann_angles(steering, wheelbase=self.wheelbases, track=self.tracks)
         ctrl = self.data.ctrl
-        for i, handles in enumerate(self.handles):
-            left, right = ackermann_angles(steering[i], wheelbase=handles.wheelbase, track=handles.track)
-            ctrl[handles.drive] = speed[i]
-            ctrl[handles.steer[0]] = left
-            ctrl[handles.steer[1]] = right
+        ctrl[self.drive_actuators] = speed
+        ctrl[self.steer_actuators[0]] = left
+        ctrl[self.steer_actuators[1]] = right
 
     def _check(self, step: int) -> str | None:
         """What went wrong in the physics, if anything (NaN state or a MuJoCo warning)."""
         data = self.data
         if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
             return "NaN or inf in the MuJoCo state (qpos/qvel)"
-        for i, warning in enumerate(data.warning):
-            if warning.number > 0:
-                return f"MuJoCo warning {mujoco.mjtWarning(i).name} (info {warning.lastinfo})"
+        fired = np.flatnonzero(data.warning.number)
+        if len(fired):
+            warning = data.warning[int(fired[0])]
+            return f"MuJoCo warning {mujoco.mjtWarning(int(fired[0])).name} (info {warning.lastinfo})"
         return None
 
     def run(self, record_trace: bool = True, context_hav: int | None = None, on_step=None) -> RunResult:

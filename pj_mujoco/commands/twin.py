@@ -15,7 +15,7 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("twin", help="run one scenario in the kinematic twin",
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     source = parser.add_argument_group("scenario (random unless --scenario is given)")
-    source.add_argument("--scenario", help="a scenario JSON file (or a shipped scenario name)")
+    source.add_argument("--scenario", help="a scenario JSON file or a shipped name (three-havs, ten-havs, ...)")
     source.add_argument("--havs", type=int, default=5, help="number of HAVs N_H (default 5)")
     source.add_argument("--density", type=float, default=0.12, help="density ρ in (0, 1) (default 0.12)")
     source.add_argument("--world", choices=("torus", "plane"), default="torus", help="world (default torus)")
@@ -28,15 +28,19 @@ def register(subparsers) -> None:
     out = parser.add_argument_group("output")
     out.add_argument("--json", action="store_true", help="print the summary as JSON")
     out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
+    out.add_argument("--rrd", metavar="FILE.rrd", help="write a Rerun recording of the run")
+    out.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps go to the recording")
     parser.set_defaults(run=run_command)
 
 
 def load_scenario_arg(args):
     """The scenario named by --scenario, or a random one from --havs/--density/--world/--seed."""
-    from pj_core.scenario import load_scenario, random_scenario
+    from pj_core.scenario import random_scenario
 
     if args.scenario:
-        return load_scenario(args.scenario)
+        from pj_mujoco.scenarios import load
+
+        return load(args.scenario)  # a file, or a shipped name; vehicle presets resolve to lengths
     return random_scenario(args.havs, args.density, world=args.world, seed=args.seed)
 
 
@@ -48,17 +52,25 @@ def run_command(args) -> int:
     params = load_preset(args.params)
     run = RunParams(max_steps=args.max_steps, arrival_distance=args.arrival_distance,
                     arrival_heading=math.radians(args.arrival_heading))
-    result = Twin(scenario, params, run).run()
+    if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
+        raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
+    result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None)
     if args.trace:
         import pandas as pd
 
         pd.DataFrame(result.trace).to_parquet(args.trace, index=False)
+    if args.rrd:
+        from pj_mujoco.rerun_log import write_twin_recording
+
+        write_twin_recording(args.rrd, scenario, result)
     if args.json:
         print(json.dumps(result.summary, indent=2))
     else:
         print(format_summary(result.summary))
         if args.trace:
             print(f"trace: {args.trace} ({len(result.trace['step'])} rows)")
+        if args.rrd:
+            print(f"recording: {args.rrd} (open with: rerun {args.rrd})")
     return 0
 
 

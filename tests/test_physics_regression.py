@@ -1,0 +1,46 @@
+"""Physics regression: the three-havs comparison's per-HAV divergence, pinned in tests/golden/three_havs.json.
+
+Regenerate with `.venv/bin/python -m pj_mujoco.goldens` (and give the reason in the commit message).
+
+Tolerances: MuJoCo and the controller are deterministic, and on one machine the run repeats bit for bit
+(tests/test_scene.py). Across CPUs the floating-point paths of MuJoCo may differ in the last bits, which a
+2,000-step closed loop with deadlocks can amplify; 2 % (at least 5 cm, 0.5°) on the distances and angles
+absorbs that, and any change to the model, the controller or the harness that matters moves them further.
+Outcomes and event counts are exact.
+"""
+
+import json
+
+import pytest
+
+from pj_mujoco import goldens
+
+RELATIVE, ABSOLUTE_M, ABSOLUTE_DEG = 0.02, 0.05, 0.5
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return json.loads(goldens.GOLDEN.read_text()), goldens.current()
+
+
+def test_the_three_hav_comparison_ends_as_pinned(runs):
+    golden, now = runs
+    for key in ("twin_outcome", "physics_outcome"):
+        assert now[key] == golden[key], key
+    for key in ("twin_steps", "physics_steps"):
+        assert now[key] == pytest.approx(golden[key], rel=RELATIVE), key
+
+
+def test_the_per_hav_divergence_stays_within_its_tolerances(runs):
+    golden, now = runs
+    assert len(now["havs"]) == len(golden["havs"])
+    for pinned, fresh in zip(golden["havs"], now["havs"], strict=True):
+        for column in goldens.PINNED:
+            expected, value = pinned[column], fresh[column]
+            where = f"HAV {pinned['hav']} ({pinned['name']}) {column}"
+            if column.endswith("_m"):
+                assert value == pytest.approx(expected, rel=RELATIVE, abs=ABSOLUTE_M), where
+            elif column.endswith("_deg"):
+                assert value == pytest.approx(expected, rel=RELATIVE, abs=ABSOLUTE_DEG), where
+            else:
+                assert value == expected, where

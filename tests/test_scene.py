@@ -1,0 +1,122 @@
+"""The physics scene: the same controller in MuJoCo, judged like the twin (issue 4)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pj_core.params import load_preset
+from pj_core.scenario import HAVTask, Scenario
+from pj_core.twin import RunParams, Twin
+from pj_core.vehicle import HAVGeometry
+from pj_core.world import World
+from pj_mujoco import compare, scenarios
+from pj_mujoco.cli import main
+from pj_mujoco.scene import PhysicsDiverged, PhysicsParams, PhysicsScene
+
+PARAMS = load_preset("baggage-tractor")
+RUN = RunParams(max_steps=600)
+
+
+def one_tractor(goal=(40.0, 12.0, 0.0), preset="baggage-2cart", world=None):
+    geometry = HAVGeometry(scenarios.preset_lengths(preset))
+    return Scenario(world or World(), (HAVTask(geometry, (0.0, 0.0, 0.0), (goal,), preset=preset),), name="one")
+
+
+@pytest.fixture(scope="module")
+def single_comparison():
+    return compare.compare(one_tractor(), PARAMS, RUN, context_hav=None)
+
+
+def test_a_single_tractor_drives_the_twin_path_in_physics(single_comparison):
+    row = single_comparison.per_hav.iloc[0]
+    assert single_comparison.physics.outcome == "success"
+    # Same path to within half a metre (the arrival tolerance is 1 m); measured 0.15 m.
+    assert row.frechet_m < 0.5 and row.arc_error_mean_m < 0.1
+    # Timing: the speed ramp at a = 1 m/s² costs v_max / (2a) = 2 s against the twin's instant start.
+    assert 1.5 < row.arrival_delay_s < 3.0
+    assert row.physics_jackknife_events == 0 and row.physics_collision_events == 0
+
+
+def test_the_physics_trace_has_the_twin_columns(single_comparison):
+    assert set(single_comparison.twin.trace) == set(single_comparison.physics.trace)
+    trace = single_comparison.physics.trace
+    assert np.isfinite(trace["theta_4"]).all() and np.isnan(trace["theta_5"]).all()  # 2 carts = 4 trailers
+
+
+def test_a_higher_acceleration_limit_shrinks_the_arrival_delay():
+    slow = compare.compare(one_tractor(), PARAMS, RUN, PhysicsParams(acceleration=1.0), context_hav=None)
+    fast = compare.compare(one_tractor(), PARAMS, RUN, PhysicsParams(acceleration=4.0), context_hav=None)
+    # v_max / (2a): 2 s at 1 m/s², 0.5 s at 4 m/s² (the drive force caps the real train near 1.5 m/s²).
+    assert fast.per_hav.arrival_delay_s[0] < slow.per_hav.arrival_delay_s[0] - 0.5
+
+
+def test_the_same_scenario_repeats_bit_for_bit_in_physics():
+    first = PhysicsScene(one_tractor(), PARAMS, RunParams(max_steps=100)).run()
+    second = PhysicsScene(one_tractor(), PARAMS, RunParams(max_steps=100)).run()
+    for name in first.trace:
+        assert np.array_equal(first.trace[name], second.trace[name], equal_nan=True), name
+
+
+def test_a_blow_up_names_the_step_and_keeps_the_run_so_far():
+    scene = PhysicsScene(one_tractor(), PARAMS, RunParams(max_steps=200))
+
+    def sabotage(step, decision):
+        if step == 30:
+            scene.data.qvel[0] = math.nan
+
+    with pytest.raises(PhysicsDiverged, match="control step 30") as caught:
+        scene.run(on_step=sabotage)
+    partial = caught.value.partial
+    # MuJoCo notices the NaN velocity itself (mjWARN_BADQVEL, then resets the state): either names it.
+    assert "BADQVEL" in partial.summary["error"] or partial.summary["error"].startswith("NaN")
+    assert len(partial.trace["step"]) == 31 + 1  # steps 0..30 and the last good state
+
+
+def test_the_twin_and_physics_judge_by_the_same_rules():
+    twin = Twin(one_tractor(), PARAMS, RUN).run()
+    physics = PhysicsScene(one_tractor(), PARAMS, RUN).run()
+    assert twin.summary.keys() - {"simulator", "timestep", "physics_s", "controller_s"} <= physics.summary.keys()
+
+
+@pytest.mark.parametrize("scenario, match", [
+    (lambda: one_tractor(world=World("torus", 200.0)), "plane world"),
+    (lambda: Scenario(World(), (HAVTask(HAVGeometry((1.8, 2.0)), (0, 0, 0), ((9, 9, 0),), preset="baggage-2cart"),)),
+     r"havs\[0\].*do not match"),
+    (lambda: Scenario(World(), (HAVTask(HAVGeometry((1.8, 2.0)), (0, 0, 0), ((9, 9, 0),), preset="tractor-9"),)),
+     "tractor-9"),
+])
+def test_scenes_the_physics_cannot_build_are_refused_by_name(scenario, match):
+    with pytest.raises(ValueError, match=match):
+        PhysicsScene(scenario(), PARAMS, RUN)
+
+
+def test_a_timestep_that_does_not_divide_the_control_step_is_refused():
+    with pytest.raises(ValueError, match="timestep"):
+        PhysicsScene(one_tractor(), PARAMS, RUN, PhysicsParams(timestep=0.003))
+
+
+def test_the_shipped_scenes_load_with_their_presets():
+    for name, count in (("three-havs", 3), ("ten-havs", 10)):
+        scenario = scenarios.load(name)
+        assert len(scenario.havs) == count and all(h.preset for h in scenario.havs)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["compare", "--scenario", "nowhere", "--out", "OUT"], "unknown scenario 'nowhere'"),
+    (["compare", "--params", "fast-and-loose", "--out", "OUT"], "unknown preset 'fast-and-loose'"),
+    (["sweep", "--accel", "1,-2", "--out", "OUT"], "--accel"),
+])
+def test_bad_comparison_input_is_a_one_line_error(tmp_path, capsys, argv, match):
+    argv = [str(tmp_path / "out") if a == "OUT" else a for a in argv]
+    assert main(argv) == 2
+    error = capsys.readouterr().err.strip()
+    assert match in error and "\n" not in error
+
+
+def test_a_scenario_file_with_unknown_keys_is_refused_naming_the_key(tmp_path, capsys):
+    path = tmp_path / "bad.json"
+    path.write_text('{"world": {"kind": "plane"}, "havs": [{"preset": "baggage-2cart", "start": '
+                    '{"x": 0, "y": 0, "heading_deg": 0}, "goals": [{"x": 9, "y": 0, "heading_deg": 0}], "speed": 3}]}')
+    assert main(["compare", "--scenario", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert "unknown key 'speed'" in capsys.readouterr().err
