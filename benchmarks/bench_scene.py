@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 from pj_core.params import load_preset
-from pj_core.scenario import HAVTask, Scenario
+from pj_core.scenario import Scenario
 from pj_core.twin import RunParams
 from pj_core.vehicle import HAVGeometry
 from pj_mujoco import scenarios
