@@ -109,3 +109,37 @@ def test_a_bad_preset_names_the_field(tmp_path, data, match):
     path.write_text(json.dumps(data))
     with pytest.raises(ValueError, match=match):
         load_preset(path)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["twin", "--density", "1.5"], "density must be in (0, 1)"),
+    (["twin", "--havs", "0"], "n_havs"),
+    (["twin", "--scenario", "no-such-scenario"], "unknown scenario"),
+    (["twin", "--params", "no-such-preset"], "unknown preset"),
+])
+def test_bad_twin_input_is_a_one_line_error(capsys, argv, match):
+    from pj_mujoco.cli import main
+
+    assert main(argv) == 2
+    error = capsys.readouterr().err.strip()
+    assert match in error and "\n" not in error
+
+
+@pytest.mark.parametrize("hav, match", [
+    ({"lengths": [4.0, -1.0]}, "havs[1].lengths"), ({"lengths": [4.0] + [2.0] * 11}, "at most 10"),
+    ({"lengths": [4.0, 2.0], "start": {"x": 0, "y": 0, "heading_deg": 0}}, "overlap"),
+    ({"lengths": [4.0, 2.0], "start": {"x": "NaN", "y": 0, "heading_deg": 0}}, "NaN"),
+])
+def test_a_bad_scenario_file_is_a_one_line_error_naming_the_field(tmp_path, capsys, hav, match):
+    from pj_mujoco.cli import main
+
+    good = {"lengths": [4.0, 2.0], "start": {"x": 0, "y": 0, "heading_deg": 0}, "goals": [{"x": 50, "y": 0,
+                                                                                             "heading_deg": 0}]}
+    second = {**good, "start": {"x": 0, "y": 30, "heading_deg": 0}, "goals": [{"x": 50, "y": 30, "heading_deg": 0}]}
+    second.update(hav)
+    text = json.dumps({"world": {"kind": "plane"}, "havs": [good, second]}).replace('"NaN"', "NaN")
+    path = tmp_path / "scene.json"
+    path.write_text(text)
+    assert main(["twin", "--scenario", str(path)]) == 2
+    error = capsys.readouterr().err.strip()
+    assert match in error and "\n" not in error
