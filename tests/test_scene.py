@@ -58,7 +58,8 @@ def test_the_same_scenario_repeats_bit_for_bit_in_physics():
         assert np.array_equal(first.trace[name], second.trace[name], equal_nan=True), name
 
 
-def test_a_blow_up_names_the_step_and_keeps_the_run_so_far():
+def test_a_blow_up_names_the_step_and_keeps_the_run_so_far(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working folder on a warning
     scene = PhysicsScene(one_tractor(), PARAMS, RunParams(max_steps=200))
 
     def sabotage(step, decision):

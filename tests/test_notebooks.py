@@ -1,0 +1,56 @@
+"""The analysis notebooks under notebooks/ execute top to bottom on small data the test makes.
+
+Each notebook is a jupytext percent-format .py file; it is read with `jupytext.read` and run with
+`nbclient.NotebookClient` in a kernel that is this interpreter (a kernelspec written to a temporary
+JUPYTER_PATH, so a clean CI machine needs no `ipykernel install`).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+from pj_mujoco.cli import main
+
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+KERNEL = "pj-test-python"
+
+
+@pytest.fixture
+def kernel(tmp_path, monkeypatch) -> str:
+    """A kernelspec named KERNEL that launches ipykernel in this very interpreter."""
+    pytest.importorskip("ipykernel")
+    spec = tmp_path / "jupyter" / "kernels" / KERNEL
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "pj test kernel", "language": "python"}))
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path / "jupyter"))
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    return KERNEL
+
+
+def execute_notebook(path: Path, kernel_name: str, cwd: Path):
+    jupytext = pytest.importorskip("jupytext")
+    nbclient = pytest.importorskip("nbclient")
+    notebook = jupytext.read(path)
+    client = nbclient.NotebookClient(notebook, kernel_name=kernel_name, timeout=120,
+                                     resources={"metadata": {"path": str(cwd)}})
+    client.execute()
+    return notebook
+
+
+def test_the_swarm_study_notebook_runs_on_a_tiny_study(tmp_path, kernel, monkeypatch):
+    study = tmp_path / "swarm"
+    assert main(["study", "swarm", "--sizes", "1,2", "--densities", "0.1", "--runs", "2", "--max-steps", "300",
+                 "--workers", "1", "--no-progress", "--out", str(study)]) == 0
+    monkeypatch.setenv("PJ_STUDY_DIR", str(study))
+    notebook = execute_notebook(NOTEBOOKS / "swarm_study.py", kernel, tmp_path)
+    outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert any("image/png" in o.get("data", {}) for o in outputs), "the notebook should show a figure"
+    printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
+    assert "swarm study: 4 of 4 runs finished" in printed
