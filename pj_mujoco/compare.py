@@ -12,6 +12,9 @@ Both runs use the same controller type and parameters and produce the same trace
     arrival_delay_s                          physics minus twin arrival time at the last goal both reached
     arrival_delay_goal{k}_s                  the same per goal (NaN where one run did not arrive)
     first_evasion_difference_step            first control step at which one run evades and the other not
+    mean_error_before_split_m, frechet_before_split_m
+                                             the time-aligned error and the Fréchet distance up to that step:
+                                             how alike the paths are while both runs take the same decisions
     twin_reached, physics_reached            goals reached
     physics_jackknife_events, physics_collision_events, physics_chain_collision_events
 
@@ -69,6 +72,9 @@ class Comparison:
             "frechet_common_m": float(frame.frechet_common_m.mean()),
             "arc_error_mean_m": float(frame.arc_error_mean_m.mean()),
             "arrival_delay_s": float(frame.arrival_delay_s.mean()),
+            "first_evasion_difference_step": float(frame.first_evasion_difference_step.replace(-1, np.nan).mean()),
+            "mean_error_before_split_m": float(frame.mean_error_before_split_m.mean()),
+            "frechet_before_split_m": float(frame.frechet_before_split_m.mean()),
             "physics_jackknife_events": self.physics.summary["jackknife_events"],
             "physics_collision_events": self.physics.summary["collision_events"],
             "physics_chain_collision_events": self.physics.summary["chain_collision_events"],
@@ -112,6 +118,7 @@ def measure(scenario: Scenario, twin: RunResult, physics: RunResult, dt: float):
         arrive_a, arrive_b = _arrivals(twin, i, dt), _arrivals(physics, i, dt)
         delays = {k: arrive_b[k] - arrive_a[k] for k in range(n_goals) if k in arrive_a and k in arrive_b}
         first = divergence.first_difference(a["evading"][:-1], b["evading"][:-1])
+        split = len(error) if first is None else max(first, 2)
         row = {
             "hav": i,
             "name": hav.name,
@@ -129,6 +136,9 @@ def measure(scenario: Scenario, twin: RunResult, physics: RunResult, dt: float):
             "arrival_delay_s": delays[max(delays)] if delays else math.nan,
             **{f"arrival_delay_goal{k}_s": delays.get(k, math.nan) for k in range(n_goals)},
             "first_evasion_difference_step": -1 if first is None else first,
+            "mean_error_before_split_m": float(error[:split].mean()),
+            "frechet_before_split_m": divergence.discrete_frechet(_thin(path_a[:split], FRECHET_POINTS),
+                                                                  _thin(path_b[:split], FRECHET_POINTS)),
             "twin_reached": twin.summary["havs"][i]["reached"],
             "physics_reached": physics.summary["havs"][i]["reached"],
             "physics_jackknife_events": _count(physics, i, "jackknife"),

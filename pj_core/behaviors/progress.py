@@ -15,7 +15,7 @@ from pj_core.params import ProgressParams
 
 def progress_interest(standstill_steps, speeds, n_phi: int, params: ProgressParams):
     """standstill_steps: (H,) n_standstill; speeds: (n_v,) [m/s]. returns (H, n_v, n_φ) ≥ 0."""
-    level = np.floor_divide(np.asarray(standstill_steps), params.period) * params.increment
-    moving = (np.asarray(speeds) > 0).astype(float)
-    return np.broadcast_to(level[:, None, None] * moving[None, :, None],
-                           (len(level), len(speeds), n_phi)).copy()
+    level = (np.asarray(standstill_steps) // params.period) * params.increment
+    interest = np.zeros((len(level), len(speeds), n_phi))
+    interest[:, np.asarray(speeds) > 0, :] = level[:, None, None]
+    return interest

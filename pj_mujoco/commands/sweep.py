@@ -5,7 +5,8 @@
 
 The twin runs once; MuJoCo runs once per setting. One row per setting, written as sweep.parquet and
 printed. The paper saw paths grow more similar as the allowed acceleration grows (section 5.3): the
-timing-free columns (frechet_common_m, arc_error_mean_m) say whether ours does.
+columns say whether ours do, over the whole runs (frechet_common_m, arc_error_mean_m) and while both runs
+still take the same evasive decisions (the *_before_split_m columns, up to first_evasion_difference_step).
 """
 
 from __future__ import annotations
@@ -66,8 +67,8 @@ def run(args) -> int:
         pd.DataFrame(rows).to_parquet(out / "sweep.parquet", index=False)  # after every run: nothing is lost
     table = pd.DataFrame(rows)
     columns = ["acceleration", "steering_rate_deg_s", "physics_outcome", "physics_steps", "mean_error_m",
-               "frechet_m", "frechet_common_m", "arc_error_mean_m", "arrival_delay_s", "physics_collision_events",
-               "physics_real_time_factor"]
+               "frechet_common_m", "arc_error_mean_m", "first_evasion_difference_step", "mean_error_before_split_m",
+               "frechet_before_split_m", "physics_collision_events", "physics_real_time_factor"]
     print(f"twin: {twin.outcome} after {twin.summary['steps']} steps\n")
     print(table[columns].to_string(index=False, float_format=lambda v: f"{v:.2f}"))
     print(f"\nsweep table: {out / 'sweep.parquet'}")
