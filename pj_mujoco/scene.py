@@ -156,7 +156,12 @@ class PhysicsScene:
         return _Shaper([lim.top_speed for lim in limits], self.params.grid.phi_max, acceleration, steering_rate)
 
     def _sense(self, state: FleetState) -> None:
-        """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading."""
+        """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading.
+
+        mj_step leaves xmat and site_xpos at the kinematics of the step's start, one timestep behind qpos:
+        mj_kinematics brings them to now (without it the articulation lags the hinge angles by ~0.3° in a turn).
+        """
+        mujoco.mj_kinematics(self.model, self.data)
         rotation = self.data.xmat[self.segment_bodies]
         yaw = np.arctan2(rotation[:, 3], rotation[:, 0])  # heading of each segment body's x axis
         state.rear_axle = self.data.site_xpos[self.rear_axle_sites, :2].copy()

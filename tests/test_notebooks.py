@@ -54,3 +54,22 @@ def test_the_swarm_study_notebook_runs_on_a_tiny_study(tmp_path, kernel, monkeyp
     assert any("image/png" in o.get("data", {}) for o in outputs), "the notebook should show a figure"
     printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
     assert "swarm study: 4 of 4 runs finished" in printed
+
+
+def test_the_comparison_notebook_runs_on_a_short_comparison(tmp_path, kernel, monkeypatch):
+    from pj_core.params import load_preset
+    from pj_core.twin import RunParams
+    from pj_mujoco import compare, scenarios
+
+    folder = tmp_path / "three-havs"
+    comparison = compare.compare(scenarios.load("three-havs"), load_preset("baggage-tractor"),
+                                 RunParams(max_steps=150), context_hav=None)
+    compare.write(comparison, folder, recording=False)
+    monkeypatch.setenv("PJ_COMPARISON_DIR", str(folder))
+    notebook = execute_notebook(NOTEBOOKS / "comparison.py", kernel, tmp_path)
+    outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    figures = [o for o in outputs if "image/png" in o.get("data", {})]
+    assert len(figures) >= 4, "paths, position error, speed and arc-length error should each be a figure"
+    printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
+    assert "three-havs comparison: 3 HAVs" in printed

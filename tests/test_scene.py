@@ -121,3 +121,22 @@ def test_a_scenario_file_with_unknown_keys_is_refused_naming_the_key(tmp_path, c
                     '{"x": 0, "y": 0, "heading_deg": 0}, "goals": [{"x": 9, "y": 0, "heading_deg": 0}], "speed": 3}]}')
     assert main(["compare", "--scenario", str(path), "--out", str(tmp_path / "out")]) == 2
     assert "unknown key 'speed'" in capsys.readouterr().err
+
+
+def test_the_articulation_from_segment_headings_is_the_articulation_of_the_yaw_joints():
+    # The monitor judges jackknifing on δ_j = Θ_j − Θ_{j−1} from the segment bodies' yaw; on the MuJoCo side
+    # these are the passive hitch and turntable hinges. Check they agree after a turning drive.
+    import mujoco
+
+    from pj_core.vehicle import articulation
+
+    scene = PhysicsScene(one_tractor(goal=(10.0, 25.0, math.pi)), PARAMS, RunParams(max_steps=200))
+    result = scene.run()
+    model, data = scene.model, scene.data
+    joints = [f"v0/cart{k}/{part}" for k in range(2) for part in ("hitch", "turntable")]
+    from_joints = np.array([data.qpos[model.jnt_qposadr[model.joint(name).id]] for name in joints])
+    last = {name: values[-1] for name, values in result.trace.items()}
+    from_headings = articulation(np.array([last[f"theta_{j}"] for j in range(5)]))
+    assert np.abs(from_joints).max() > math.radians(5)  # it did turn
+    # The small hitch pitch tilts the drawbar; its yaw differs from the hinge angle by far less than 0.01°.
+    assert np.allclose(from_headings, from_joints, atol=math.radians(0.01))
