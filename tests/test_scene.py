@@ -126,7 +126,6 @@ def test_a_scenario_file_with_unknown_keys_is_refused_naming_the_key(tmp_path, c
 def test_the_articulation_from_segment_headings_is_the_articulation_of_the_yaw_joints():
     # The monitor judges jackknifing on δ_j = Θ_j − Θ_{j−1} from the segment bodies' yaw; on the MuJoCo side
     # these are the passive hitch and turntable hinges. Check they agree after a turning drive.
-    import mujoco
 
     from pj_core.vehicle import articulation
 
