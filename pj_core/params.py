@@ -16,16 +16,8 @@ from typing import Any
 
 import numpy as np
 
-
-def _require(condition: bool, owner: str, name: str, value: Any, allowed: str) -> None:
-    if not condition:
-        raise ValueError(f"{owner}.{name} must be {allowed}; got {value!r}")
-
-
-def _positive(owner: str, **values: float) -> None:
-    for name, value in values.items():
-        _require(isinstance(value, int | float) and math.isfinite(value) and value > 0, owner, name, value,
-                 "a finite number > 0")
+from pj_core.checks import require as _require
+from pj_core.checks import require_positive as _positive
 
 
 @dataclass(frozen=True)

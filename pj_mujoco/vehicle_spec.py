@@ -39,31 +39,15 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
+from pj_core.checks import is_finite_number as _finite_number
+from pj_core.checks import require as _require
+from pj_core.checks import require_non_negative as _non_negative
+from pj_core.checks import require_positive as _positive
 from pj_core.vehicle import MAX_TRAILERS, HAVGeometry
 
 MAX_CARTS = MAX_TRAILERS // 2
 """Every cart is two kinematic trailers and pj_core allows at most 10 trailers: 5 carts."""
-
-
-def _require(condition: bool, owner: str, name: str, value: Any, allowed: str) -> None:
-    if not condition:
-        raise ValueError(f"{owner}.{name} must be {allowed}; got {value!r}")
-
-
-def _finite_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _positive(owner: str, **values: Any) -> None:
-    for name, value in values.items():
-        _require(_finite_number(value) and value > 0, owner, name, value, "a finite number > 0")
-
-
-def _non_negative(owner: str, **values: Any) -> None:
-    for name, value in values.items():
-        _require(_finite_number(value) and value >= 0, owner, name, value, "a finite number >= 0")
 
 
 def _yaw_limit(owner: str, name: str, value: float | None) -> None:
