@@ -5,14 +5,12 @@
 Each fleet is N_H HAVs with 8 trailers each (l0 = 6 m, lj = 5 m, d_i = 40 m), placed at random on a
 torus of density ρ = 0.12 with the scenario sampler, driving to their first goals. The paper's Python
 simulator ran at 1.95x real time; the issue asks for at least 100x with 10 HAVs. `--profile` adds
-where the time goes (cProfile, cumulative time per part of the control step).
+where the time goes (wall-clock timers around each part of the control step).
 """
 
 from __future__ import annotations
 
 import argparse
-import cProfile
-import pstats
 import time
 
 import numpy as np
@@ -39,6 +37,43 @@ def measure(n: int, steps: int) -> dict:
             "ms_per_step": 1e3 * wall / result.summary["steps"]}
 
 
+def split(n: int, steps: int) -> dict[str, float]:
+    """Microseconds per step spent in each part of a twin step (timers wrapped around the methods)."""
+    from pj_core import controller, twin
+
+    spent: dict[str, float] = {}
+    patches = [(controller.PreventJack, "decide", "controller.decide (all)"),
+               (controller.PreventJack, "_follow", "  path following + replans"),
+               (controller, "plan", "    Dubins planning"),
+               (twin.kinematics, "step", "kinematics.step"),
+               (twin.RunMonitor, "judge", "judging (safety, arrival)"),
+               (twin.RunMonitor, "record", "trace")]
+    originals = []
+    for owner, name, label in patches:
+        original = getattr(owner, name)
+        originals.append((owner, name, original))
+
+        def timed(*args, _original=original, _label=label, **kwargs):
+            started = time.perf_counter()
+            try:
+                return _original(*args, **kwargs)
+            finally:
+                spent[_label] = spent.get(_label, 0.0) + time.perf_counter() - started
+
+        setattr(owner, name, timed)
+    try:
+        twin_run = Twin(fleet(n), run=RunParams(max_steps=steps))
+        started = time.perf_counter()
+        result = twin_run.run()
+        wall = time.perf_counter() - started
+    finally:
+        for owner, name, original in originals:
+            setattr(owner, name, original)
+    count = result.summary["steps"]
+    return {"whole step": 1e6 * wall / count,
+            **{label: 1e6 * spent.get(label, 0.0) / count for _, _, label in patches}}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=600)
@@ -52,16 +87,9 @@ def main() -> None:
         print(f"{row['havs']:>5} {row['steps']:>6} {row['ms_per_step']:>8.3f} {row['rtf']:>16.0f}x")
     if args.profile:
         n = 10 if 10 in sizes else sizes[-1]
-        twin = Twin(fleet(n), run=RunParams(max_steps=args.steps))
-        profiler = cProfile.Profile()
-        profiler.enable()
-        twin.run()
-        profiler.disable()
-        print(f"\nwhere the time goes, {n} HAVs (cumulative s):")
-        pstats.Stats(profiler).sort_stats("cumulative").print_stats(
-            r"(decide|_follow|update|localize|_jackknife_danger|_arc_endpoints|collision_danger|evade_interest"
-            r"|goal_interest|straighten_interest|progress_interest|merge|__call__|argmax|_fails_danger|"
-            r"kinematics.py:\d+\(step\)|overlapping_pairs|record)")
+        print(f"\nwhere the time goes, {n} HAVs (wall-clock timers around each part, per step):")
+        for part, share in split(n, args.steps).items():
+            print(f"{part:>28}: {share:7.0f} us")
 
 
 if __name__ == "__main__":
