@@ -12,6 +12,11 @@ raise (error runs are counted apart):
                                        clusters (`clustered_share_interval`). The three add up to 1
     affected_in_deadlocked,            the same fraction averaged over deadlocked (livelocked) runs only:
     affected_in_livelocked             "of the HAVs in deadlocked runs, x % did not arrive" (paper 5.5)
+    stranded_in_deadlocked,            a milder reading of the paper's measure: the fraction of HAVs *not
+    stranded_in_livelocked             standing at their current goal* when the run ends (goals advance
+                                       together, so the current goal is goal min(reached); a HAV that
+                                       reached its first goal in a run stuck before the second hand-out is
+                                       not stranded), averaged over deadlocked (livelocked) runs
     path_deviation, avg_speed          per run the mean over HAVs, then the mean over runs
     jackknife_runs, collision_runs,    share of runs with at least one such event
     chain_collision_runs
@@ -165,6 +170,8 @@ def cell_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
             mean, low, high = clustered_share_interval(np.where(is_outcome, affected, 0.0), finished["n_havs"])
             record[f"hav_{outcome}"], record[f"hav_{outcome}_lo"], record[f"hav_{outcome}_hi"] = mean, low, high
             record[f"affected_in_{outcome}ed"] = float(affected[is_outcome].mean()) if is_outcome.any() else math.nan
+            stranded = [_stranded_fraction(reached) for reached in finished["hav_reached"][is_outcome]]
+            record[f"stranded_in_{outcome}ed"] = float(np.mean(stranded)) if stranded else math.nan
         record["hav_success"] = 1.0 - record["hav_deadlock"] - record["hav_livelock"] if n else math.nan
         record["path_deviation"] = float(finished["mean_path_deviation"].mean()) if n else math.nan
         record["avg_speed"] = float(finished["mean_avg_speed"].mean()) if n else math.nan
@@ -174,6 +181,12 @@ def cell_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
         record["wall_time_s"] = float(group["wall_time_s"].sum())
         records.append(record)
     return pd.DataFrame.from_records(records)
+
+
+def _stranded_fraction(reached) -> float:
+    """Fraction of HAVs not standing at their current goal (goal index min(reached)) at the end of a run."""
+    reached = np.asarray(list(reached), dtype=int)
+    return float(np.mean(reached == reached.min()))
 
 
 def avoid_jack_comparison(cells: pd.DataFrame) -> pd.DataFrame:

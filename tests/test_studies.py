@@ -364,3 +364,11 @@ def test_a_report_of_a_folder_that_is_no_study_gives_a_one_line_error(tmp_path, 
     assert main(["report", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "is not a study folder" in err and err.count("\n") == 1
+
+
+def test_a_hav_is_stranded_only_if_it_does_not_stand_at_the_current_goal():
+    from pj_studies.report import _stranded_fraction
+
+    assert _stranded_fraction([1, 1, 0, 0]) == 0.5  # stuck before the second hand-out: two at goal 0
+    assert _stranded_fraction([2, 1, 1, 2]) == 0.5  # second stage: two done, two not at goal 1
+    assert _stranded_fraction([0, 0]) == 1.0
