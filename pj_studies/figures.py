@@ -73,7 +73,7 @@ def outcomes(cells: pd.DataFrame):
                 high = getattr(row, hi.format(outcome) if "{}" in hi else hi, np.nan)
                 if np.isfinite(low) and np.isfinite(high):
                     ax.plot([x, x], [y0 + 0.08 + 0.72 * low, y0 + 0.08 + 0.72 * high], color="black", lw=0.8)
-                ax.text(x, y0 + 0.83, f"{100 * value:.0f}", ha="center", va="bottom", fontsize=7)
+                ax.text(x, y0 + 0.83, f"{abs(100 * value):.0f}", ha="center", va="bottom", fontsize=7)
     handles = [_patch(COLORS[o], o) for o in ("success", "deadlock", "livelock")]
     fig.legend(handles=handles, loc="outside lower center", ncols=3, frameon=False)
     fig.suptitle("Outcomes per cell [%] (lines: 95 % intervals)", fontsize=11)
