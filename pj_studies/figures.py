@@ -188,8 +188,9 @@ def completion(comparison: pd.DataFrame):
     x = np.arange(len(comparison))
     width = 0.26
     ours = 100 * comparison["completion"].to_numpy()
-    err = np.vstack([ours - 100 * comparison["completion_lo"].to_numpy(),
-                     100 * comparison["completion_hi"].to_numpy() - ours])
+    # Clipped at 0: at a share of exactly 1 the Wilson bound can land an ulp below it (1 − 1e-16).
+    err = np.clip(np.vstack([ours - 100 * comparison["completion_lo"].to_numpy(),
+                             100 * comparison["completion_hi"].to_numpy() - ours]), 0.0, None)
     ax.bar(x - width, ours, width, yerr=err, capsize=3, color="#2ca02c", label="this testbed (Prevent-Jack)")
     ax.bar(x, 100 * comparison["paper_prevent_jack"], width, color="#98df8a", label="paper: Prevent-Jack")
     ax.bar(x + width, 100 * comparison["paper_avoid_jack"], width, color="#c5b0d5", label="paper: Avoid-Jack")
