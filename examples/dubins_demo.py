@@ -21,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from pj_core.dubins import WORDS, plan, plan_all  # noqa: E402
+from pj_core.kinematics import truck_arc
 from pj_core.params import GoalParams, GridParams  # noqa: E402
 from pj_core.path_follow import PathFollower  # noqa: E402
 from pj_core.vehicle import HAVGeometry  # noqa: E402
@@ -35,15 +36,10 @@ def draw_pose(ax, pose, color, label=None) -> None:
 
 
 def truck_step(pose, speed, steering, l0, dt):
-    """Exact kinematic bicycle step: with v and φ held the rear axle moves on a circular arc."""
+    """One exact bicycle step (eq. 1, v and φ held): the rear axle's arc, `pj_core.kinematics.truck_arc`."""
     x, y, heading = pose
-    turn_rate = speed / l0 * math.tan(steering)
-    if abs(turn_rate) < 1e-12:
-        return (x + speed * dt * math.cos(heading), y + speed * dt * math.sin(heading), heading)
-    new_heading = heading + turn_rate * dt
-    radius = speed / turn_rate
-    return (x + radius * (math.sin(new_heading) - math.sin(heading)),
-            y - radius * (math.cos(new_heading) - math.cos(heading)), new_heading)
+    position, heading = truck_arc((x, y), heading, math.tan(steering) / l0, speed * dt)
+    return (float(position[0]), float(position[1]), float(heading))
 
 
 def follow(path, pose, l0, heading_reference, dt=0.05):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from pj_core.dubins import DubinsPath, plan
+from pj_core.kinematics import truck_arc
 from pj_core.params import GoalParams, GridParams
 from pj_core.path_follow import PathFollower
 from pj_core.vehicle import HAVGeometry
@@ -29,15 +30,10 @@ def straight_east(length: float = 50.0) -> DubinsPath:
 
 
 def truck_step(pose, speed, steering, l0, dt):
-    """Exact kinematic bicycle step (eq. 1): with v and φ held, the rear axle moves on a circular arc."""
+    """One exact bicycle step (eq. 1, v and φ held): the rear axle's arc, `pj_core.kinematics.truck_arc`."""
     x, y, heading = pose
-    turn_rate = speed / l0 * math.tan(steering)
-    if abs(turn_rate) < 1e-12:
-        return (x + speed * dt * math.cos(heading), y + speed * dt * math.sin(heading), heading)
-    new_heading = heading + turn_rate * dt
-    radius = speed / turn_rate
-    return (x + radius * (math.sin(new_heading) - math.sin(heading)),
-            y - radius * (math.cos(new_heading) - math.cos(heading)), new_heading)
+    position, heading = truck_arc((x, y), heading, math.tan(steering) / l0, speed * dt)
+    return (float(position[0]), float(position[1]), float(heading))
 
 
 def drive(path, pose, l0, heading_reference="lookahead", dt=0.05, speed=None):
