@@ -233,8 +233,22 @@ class ParamsDesign:
         return [task for variant in self.variants() for task in self._tasks(*variant)]
 
     def tuned_tasks(self, tuned) -> list[RunTask]:
-        """The second phase: the jointly tuned set on the same scenarios."""
-        return self._tasks("tuned", "tuned", None, tuned.to_dict())
+        """The second phase: the jointly tuned set on the same scenarios.
+
+        The cell name carries a fingerprint of the tuned set (``tuned-1a2b3c4d``): when more scenarios
+        (a larger --runs) change the optima, the new tuned set gets new run ids instead of reusing the
+        parts of the old one.
+        """
+        return self._tasks(tuned_cell(tuned), "tuned", None, tuned.to_dict())
+
+
+def tuned_cell(tuned) -> str:
+    """``tuned-`` and the first 8 hex digits of the SHA-256 of the tuned set's canonical JSON."""
+    import hashlib
+    import json
+
+    canonical = json.dumps(tuned.to_dict(), sort_keys=True, separators=(",", ":"))
+    return "tuned-" + hashlib.sha256(canonical.encode()).hexdigest()[:8]
 
 
 def params_design(parameters: Sequence[str] = DEFAULT_PARAMETERS, params=None, **kw) -> ParamsDesign:

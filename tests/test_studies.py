@@ -6,6 +6,7 @@ whole file takes seconds. Fake `execute` functions are top-level: a spawned pool
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import signal
 import socket
@@ -81,6 +82,14 @@ def fake_execute_evade_weight_3_succeeds(task: RunTask) -> dict:
     else:
         outcome = "deadlock" if task.seed % 2 else "livelock"
     return summary_row(task, fake_summary(task, outcome))
+
+
+def fake_execute_optimum_moves_with_more_seeds(task: RunTask) -> dict:
+    """evade.weight = 3 succeeds on seeds 0-1 only, 4 on every seed but 0, the rest deadlock: with 2
+    scenarios the optimum is 3, with 4 it is 4."""
+    weight = task.params["evade"]["weight"]
+    ok = (weight == 3.0 and task.seed < 2) or (weight == 4.0 and task.seed > 0)
+    return summary_row(task, fake_summary(task, "success" if ok else "deadlock"))
 
 
 def results(folder: Path) -> pd.DataFrame:
@@ -242,6 +251,22 @@ def test_the_params_study_picks_the_value_with_fewest_failures_then_fewest_deadl
     assert optima.groupby("parameter")["selected"].sum().eq(1).all()
     tuned = studies.tuned_params(optima, design)
     assert tuned.evade.weight == 3.0 and tuned.evade.band == 20.0 and tuned.grid.n_phi == 5
+
+
+def test_more_scenarios_that_move_the_optimum_rerun_the_tuned_set_under_new_run_ids(tmp_path):
+    design = studies.params_design(["evade.weight"], runs=2, max_steps=100)
+    first = run_study(design, tmp_path, workers=1, progress=False, log=lambda _: None,
+                      execute=fake_execute_optimum_moves_with_more_seeds)
+    assert first.tuned.evade.weight == 3.0
+    extended = run_study(dataclasses.replace(design, runs=4), tmp_path, workers=1, progress=False,
+                         log=lambda _: None, execute=fake_execute_optimum_moves_with_more_seeds)
+    assert extended.tuned.evade.weight == 4.0 and extended.missing == 0
+    assert extended.results[0].done_before == 5 * 2 and extended.results[1].ran == 4  # nothing reused
+    tuned = load_study(tmp_path).runs.query("parameter == 'tuned'")
+    assert len(tuned) == 4 and tuned["cell"].nunique() == 1 and tuned["cell"].iloc[0] == studies.tuned_cell(
+        extended.tuned)
+    assert studies.tuned_cell(first.tuned) != studies.tuned_cell(extended.tuned)
+    assert (tuned["outcome"] == "deadlock").sum() == 1  # seed 0 with weight 4: the new set really ran
 
 
 def test_the_params_study_saves_the_tuned_set_as_a_loadable_preset(tmp_path, capsys):
