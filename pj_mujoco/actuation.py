@@ -13,8 +13,7 @@ Symbols:
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -58,45 +57,62 @@ def max_ackermann_rate_ratio(steering_range: float, *, wheelbase: float, track: 
     return float(np.max(np.gradient(left, phi)))
 
 
-def ramp(current: float, target: float, max_step: float) -> float:
-    """Move `current` toward `target` by at most `max_step` (>= 0)."""
-    return current + min(max(target - current, -max_step), max_step)
-
-
-@dataclass
 class CommandShaper:
-    """Rate limits between the controller and the actuators; call `step` every physics step.
+    """Rate limits between the controller and the actuators, for one vehicle or a whole fleet.
 
-    speed     v_cmd   [m/s]    commanded speed, moves toward v_ref by at most a_max·dt
+    limits: one `ActuatorLimits` (the state below is then scalar) or a sequence of them, one per
+    vehicle (arrays of shape (H,); the physics scene shapes its whole fleet with one call). phi_max
+    [rad] clips φ_ref (scalar or per vehicle). acceleration, steering_rate: when given, they replace the
+    limits' own values for every vehicle (the `pj sweep` overrides). Call `step` every physics step.
+
+    speed     v_cmd   [m/s]    commanded speed, moves toward v_ref by at most a_max·dt (exact, SPEC 9)
     phi       φ_cmd   [rad]    commanded steering, moves toward φ_ref at |φ̇| ≤ steering_rate
-    phi_rate  φ̇_cmd   [rad/s]  changes by at most steering_acceleration·dt per step (when finite)
+    phi_rate  φ̇_cmd   [rad/s]  changes by at most steering_acceleration·dt per step (where finite)
     """
 
-    limits: ActuatorLimits
-    phi_max: float
-    speed: float = 0.0
-    phi: float = 0.0
-    phi_rate: float = field(default=0.0)
+    def __init__(self, limits: ActuatorLimits | Sequence[ActuatorLimits], phi_max, *,
+                 acceleration: float | None = None, steering_rate: float | None = None):
+        fleet = not isinstance(limits, ActuatorLimits)
+        each = list(limits) if fleet else [limits]
 
-    def step(self, v_ref: float, phi_ref: float, dt: float) -> tuple[float, float]:
+        def per_vehicle(values):
+            values = np.asarray(values, dtype=float)
+            return values if fleet else values[0]
+
+        self.top_speed = per_vehicle([lim.top_speed for lim in each])
+        self.acceleration = per_vehicle([lim.acceleration if acceleration is None else acceleration for lim in each])
+        self.steering_rate = per_vehicle([lim.steering_rate if steering_rate is None else steering_rate
+                                          for lim in each])
+        self.steering_acceleration = per_vehicle([lim.steering_acceleration for lim in each])
+        self.phi_max = np.asarray(phi_max, dtype=float)[()]
+        zero = per_vehicle(np.zeros(len(each)))
+        self.speed, self.phi, self.phi_rate = zero, zero.copy(), zero.copy()
+
+    def step(self, v_ref, phi_ref, dt: float):
         """Advance the commands by dt [s] toward (v_ref, φ_ref); returns (v_cmd, φ_cmd).
 
         v_ref is clipped to [0, top_speed] and φ_ref to [−φ_max, φ_max] (the actuators' ranges).
         """
-        lim = self.limits
-        v_ref = min(max(v_ref, 0.0), lim.top_speed)
-        phi_ref = min(max(phi_ref, -self.phi_max), self.phi_max)
-        self.speed = ramp(self.speed, v_ref, lim.acceleration * dt)
+        v_ref = np.clip(v_ref, 0.0, self.top_speed)
+        phi_ref = np.clip(phi_ref, -self.phi_max, self.phi_max)
+        dv = self.acceleration * dt
+        self.speed = self.speed + np.clip(v_ref - self.speed, -dv, dv)
         error = phi_ref - self.phi
-        # The largest rate that still stops at the target: |error|/dt (reach it this step), the rate
-        # limit, and the rate from which braking at the steering acceleration stops on target, when it is limited.
-        accel = lim.steering_acceleration
-        # Braking at accel from rate n·accel·dt covers accel·dt²·n(n+1)/2 (rate updated before φ):
-        # the largest n that still stops within |error|.
-        step = accel * dt
-        brake = step * (math.sqrt(0.25 + 2 * abs(error) / (step * dt)) - 0.5) if math.isfinite(accel) else math.inf
-        wanted = min(abs(error) / dt, lim.steering_rate, brake)
-        wanted = math.copysign(wanted, error)
-        self.phi_rate = ramp(self.phi_rate, wanted, accel * dt)
-        self.phi += self.phi_rate * dt
+        # No steering-acceleration limit: φ moves by the error, at most steering_rate·dt.
+        max_dphi = self.steering_rate * dt
+        dphi = np.clip(error, -max_dphi, max_dphi)
+        rate = dphi / dt
+        limited = np.isfinite(self.steering_acceleration)
+        if np.any(limited):
+            # The largest rate that still stops on target: |error|/dt (reach it this step), the rate limit,
+            # and the rate from which braking at the steering acceleration stops within |error|. Braking
+            # at a from rate n·a·dt covers a·dt²·n(n+1)/2 (rate updated before φ): the largest such n.
+            max_drate = np.where(limited, self.steering_acceleration * dt, 1.0)
+            brake = max_drate * (np.sqrt(0.25 + 2 * np.abs(error) / (max_drate * dt)) - 0.5)
+            wanted = np.copysign(np.minimum(np.minimum(np.abs(error) / dt, self.steering_rate), brake), error)
+            ramped = self.phi_rate + np.clip(wanted - self.phi_rate, -max_drate, max_drate)
+            rate = np.where(limited, ramped, rate)[()]
+            dphi = np.where(limited, ramped * dt, dphi)[()]
+        self.phi_rate = rate
+        self.phi = self.phi + dphi
         return self.speed, self.phi

@@ -31,7 +31,7 @@ from pj_core.params import ControllerParams
 from pj_core.scenario import Scenario
 from pj_core.twin import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.vehicle import wrap_angle
-from pj_mujoco.actuation import ackermann_angles
+from pj_mujoco.actuation import CommandShaper, ackermann_angles
 from pj_mujoco.mjcf import fleet_spec
 from pj_mujoco.state import fleet_handles
 from pj_mujoco.vehicle_spec import VehicleSpec, kinematic_lengths, preset
@@ -86,29 +86,6 @@ def vehicle_specs(scenario: Scenario, default: str = "baggage-2cart") -> list[Ve
     return specs
 
 
-class _Shaper:
-    """The command shaper of `pj_mujoco.actuation.CommandShaper`, vectorized over the fleet.
-
-    v_cmd moves toward v_ref by at most a_max·dt (exact, SPEC 9); φ_cmd toward φ_ref at most at the
-    steering rate. (The scalar shaper's optional steering-acceleration limit is not used here.)
-    """
-
-    def __init__(self, top_speed, phi_max, acceleration, steering_rate):
-        self.top_speed, self.phi_max = np.asarray(top_speed), phi_max
-        self.acceleration, self.steering_rate = np.asarray(acceleration), np.asarray(steering_rate)
-        self.speed = np.zeros(len(self.top_speed))
-        self.phi = np.zeros(len(self.top_speed))
-
-    def step(self, v_ref, phi_ref, dt: float):
-        v_ref = np.clip(v_ref, 0.0, self.top_speed)
-        phi_ref = np.clip(phi_ref, -self.phi_max, self.phi_max)
-        dv = self.acceleration * dt
-        self.speed = self.speed + np.clip(v_ref - self.speed, -dv, dv)
-        dphi = self.steering_rate * dt
-        self.phi = self.phi + np.clip(phi_ref - self.phi, -dphi, dphi)
-        return self.speed, self.phi
-
-
 class PhysicsScene:
     """One scenario in MuJoCo: the fleet, the sensors, the controller and the judge.
 
@@ -149,11 +126,11 @@ class PhysicsScene:
         self.tracks = np.array([h.track for h in self.handles])
         self.controller = PreventJack([hav.geometry for hav in scenario.havs], self.params, scenario.world)
 
-    def _shaper(self) -> _Shaper:
-        limits = [spec.actuators for spec in self.specs]
-        acceleration = [self.physics.acceleration or lim.acceleration for lim in limits]
-        steering_rate = [self.physics.steering_rate or lim.steering_rate for lim in limits]
-        return _Shaper([lim.top_speed for lim in limits], self.params.grid.phi_max, acceleration, steering_rate)
+    def _shaper(self) -> CommandShaper:
+        """The fleet's command shaper; PhysicsParams' acceleration and steering rate override the presets'."""
+        return CommandShaper([spec.actuators for spec in self.specs], self.params.grid.phi_max,
+                             acceleration=self.physics.acceleration or None,
+                             steering_rate=self.physics.steering_rate or None)
 
     def _sense(self, state: FleetState) -> None:
         """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading.

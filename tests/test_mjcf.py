@@ -213,6 +213,21 @@ def test_a_steering_acceleration_limit_makes_the_rate_ramp_and_still_stops_on_ta
     assert np.max(phi) - 0.5 <= 2.0 * dt * dt
 
 
+def test_one_fleet_shaper_steps_every_vehicle_as_its_own_shaper_would():
+    fleet_limits = [ActuatorLimits(acceleration=1.5, steering_rate=0.5),
+                    ActuatorLimits(acceleration=0.8, steering_rate=0.9, steering_acceleration=3.0),
+                    ActuatorLimits(top_speed=2.0)]
+    fleet = CommandShaper(fleet_limits, phi_max=0.8)
+    alone = [CommandShaper(limits, phi_max=0.8) for limits in fleet_limits]
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        v_ref, phi_ref = rng.uniform(-1.0, 5.0, 3), rng.uniform(-1.0, 1.0, 3)
+        speed, phi = fleet.step(v_ref, phi_ref, 0.01)
+        for k, shaper in enumerate(alone):
+            assert shaper.step(v_ref[k], phi_ref[k], 0.01) == (speed[k], phi[k])  # bit for bit
+    assert speed.shape == phi.shape == (3,) and speed[2] <= 2.0
+
+
 # ------------------------------------------------------------------------------------- commands
 
 
