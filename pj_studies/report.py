@@ -255,13 +255,16 @@ def format_comparison(comparison: pd.DataFrame) -> str:
     return shown.to_string(index=False)
 
 
-def format_optima(optima: pd.DataFrame) -> str:
-    """One line per parameter: every candidate value with its failures/deadlocks, the selected one starred."""
+def format_optima(optima: pd.DataFrame, runs_per_value: int) -> str:
+    """One line per parameter: every candidate value with its failures/deadlocks, the selected one starred
+    (none while some value has fewer than `runs_per_value` runs)."""
     lines = []
     for parameter, group in optima.groupby("parameter", sort=False):
         items = [f"{'*' if r.selected else ' '}{r.value:g}{' (b)' if r.value == r.baseline_value else ''}: "
-                 f"{r.failures}/{r.deadlocks}" for r in group.sort_values("value").itertuples()]
-        lines.append(f"  {parameter:<22} " + "   ".join(items))
+                 + (f"{r.failures}/{r.deadlocks}" if r.runs else "–") for r in group.sort_values("value").itertuples()]
+        missing = "" if group["complete"].all() else \
+            f"   (undecided: {int(group['runs'].sum())} of {len(group) * runs_per_value} runs so far)"
+        lines.append(f"  {parameter:<22} " + "   ".join(items) + missing)
     return "\n".join(lines)
 
 
@@ -340,8 +343,8 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
         optima = data.extra["optima"]
         optima.to_csv(out / "optima.csv", index=False)
         files.append(out / "optima.csv")
-        sections.append("Optima (failures / deadlocks of the runs per value; * = selected):\n" + format_optima(optima)
-                        + f"\nTuned set: {describe_optima(optima)}")
+        sections.append("Optima (failures / deadlocks of the runs per value; * = selected):\n"
+                        + format_optima(optima, design.runs) + f"\nTuned set: {describe_optima(optima)}")
 
     if figures:
         files += figs.draw_study(data.study, cells, havs, out, optima=data.extra.get("optima"))

@@ -265,8 +265,11 @@ def pick_optima(runs, design: ParamsDesign):
     runs: the first phase's rows (columns parameter, value, outcome; baseline rows have parameter
     "baseline"). Failures are runs that did not succeed (deadlock, livelock, error). Ties go to fewer
     deadlocks, then to the baseline value, then to the value nearest the baseline, then to the smaller.
+    A parameter is decided only once every one of its values has all `design.runs` runs (a study still
+    running, or reported partway, must not pick a value for having no failures yet): until then none of
+    its values is selected and its rows have complete = False.
     Returns a DataFrame, one row per (parameter, value), with columns parameter, value, baseline_value,
-    runs, failures, deadlocks, livelocks, errors, selected (bool).
+    runs, failures, deadlocks, livelocks, errors, complete (bool), selected (bool).
     """
     import pandas as pd
 
@@ -285,8 +288,11 @@ def pick_optima(runs, design: ParamsDesign):
                 "livelocks": int((outcome == "livelock").sum()), "errors": int((outcome == "error").sum()),
             })
     table = pd.DataFrame.from_records(records)
+    table["complete"] = table.groupby("parameter", sort=False)["runs"].transform("min") >= design.runs
     table["selected"] = False
     for _, group in table.groupby("parameter", sort=False):
+        if not group["complete"].all():
+            continue
         ranked = sorted(group.itertuples(), key=lambda row: (row.failures, row.deadlocks,
                                                              row.value != row.baseline_value,
                                                              abs(row.value - row.baseline_value), row.value))
@@ -306,7 +312,13 @@ def tuned_params(optima, design: ParamsDesign):
 def describe_optima(optima) -> str:
     chosen = optima[optima["selected"]]
     changed = [f"{r.parameter}={format_value(r.value)}" for r in chosen.itertuples() if r.value != r.baseline_value]
-    return ", ".join(changed) if changed else "no change from the baseline"
+    text = ", ".join(changed) if changed else "no change from the baseline"
+    undecided = optima.loc[~optima["complete"], "parameter"].unique()
+    if len(undecided):
+        some = "1 parameter still lacks runs and stays" if len(undecided) == 1 else \
+            f"{len(undecided)} parameters still lack runs and stay"
+        text += f" (not final: {some} at the baseline: {', '.join(undecided)})"
+    return text
 
 
 def design_from_manifest(manifest: dict[str, Any]):

@@ -253,6 +253,23 @@ def test_the_params_study_picks_the_value_with_fewest_failures_then_fewest_deadl
     assert tuned.evade.weight == 3.0 and tuned.evade.band == 20.0 and tuned.grid.n_phi == 5
 
 
+def test_a_params_study_reported_partway_picks_no_value_for_a_parameter_whose_runs_are_missing(tmp_path):
+    design = studies.params_design(["evade.weight", "grid.n_phi"], runs=2, max_steps=100)
+    tasks = [t for t in design.tasks() if t.parameter != "grid.n_phi" or t.value == 3.0]  # n_phi 7, 9 not run
+    store = StudyStore(tmp_path)
+    store.prepare()
+    store.check_or_write_manifest("params", design.identity(), design.runs)
+    for task in tasks:
+        store.write_row(fake_execute_evade_weight_3_succeeds(task))
+    report = write_report(tmp_path, figures=False)
+    optima = pd.read_csv(tmp_path / "report" / "optima.csv")
+    decided = optima.groupby("parameter")["selected"].sum()
+    assert decided["evade.weight"] == 1 and decided["grid.n_phi"] == 0  # no value wins for having no runs
+    assert not optima.loc[optima["parameter"] == "grid.n_phi", "complete"].any()
+    assert "evade.weight=3 (not final: 1 parameter still lacks runs" in report.text
+    assert "undecided: 4 of 8 runs so far" in report.text
+
+
 def test_more_scenarios_that_move_the_optimum_rerun_the_tuned_set_under_new_run_ids(tmp_path):
     design = studies.params_design(["evade.weight"], runs=2, max_steps=100)
     first = run_study(design, tmp_path, workers=1, progress=False, log=lambda _: None,
