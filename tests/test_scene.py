@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from pj_core.params import load_preset
+from pj_core.params import PRESET_DIR, load_preset
 from pj_core.scenario import HAVTask, Scenario
 from pj_core.twin import RunParams, Twin
 from pj_core.vehicle import HAVGeometry
@@ -101,6 +101,18 @@ def test_the_shipped_scenes_load_with_their_presets():
     for name, count in (("three-havs", 3), ("ten-havs", 10)):
         scenario = scenarios.load(name)
         assert len(scenario.havs) == count and all(h.preset for h in scenario.havs)
+
+
+@pytest.mark.parametrize("preset", ["baseline", *sorted(p.stem for p in PRESET_DIR.glob("*.json"))])
+def test_every_shipped_controller_preset_drives_both_simulators(preset):
+    """Presets (`pj study params` saves its tuned set as one) load into the twin and the physics scene."""
+    params = load_preset(preset)
+    scenario = one_tractor()
+    run = RunParams(max_steps=60)
+    twin, physics = Twin(scenario, params, run).run(), PhysicsScene(scenario, params, run).run()
+    for result in (twin, physics):
+        x, y = result.trace["x"], result.trace["y"]  # one HAV: one row per step
+        assert np.hypot(x[-1] - x[0], y[-1] - y[0]) > 1.0, f"{preset}: the tractor did not move in 3 s"
 
 
 @pytest.mark.parametrize("argv, match", [
