@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from pj_studies.report import wilson_interval
+
 COLORS = {"success": "#9a9a9a", "deadlock": "#d62728", "livelock": "#1f77b4"}
 DPI = 130
 
@@ -222,8 +224,11 @@ def params_study(optima: pd.DataFrame, cells: pd.DataFrame):
     fig = _figure(2.5 * columns, 2.4 * rows + 0.8)
     axes = fig.subplots(rows, columns, sharey=True, squeeze=False).ravel()
     shares = (optima["failures"] / optima["runs"].where(optima["runs"] > 0)).fillna(0)
-    top = 100 * max(float(shares.max()), float((tuned["deadlock"] + tuned["livelock"]).max() if len(tuned) else 0),
-                    0.01)
+    _, highs = wilson_interval(optima["failures"], optima["runs"])
+    top = 100 * max(float(np.nanmax(highs, initial=0.0)), float(shares.max()),
+                    float((tuned["deadlock"] + tuned["livelock"]).max() if len(tuned) else 0), 0.01)
+    base = optima[optima["value"] == optima["baseline_value"]].iloc[0]
+    baseline_share = base["failures"] / base["runs"] if base["runs"] else np.nan
     for ax, parameter in zip(axes, panels, strict=False):
         if parameter == "tuned":
             group = tuned.set_index("parameter").loc[["baseline", "tuned"]]
@@ -241,15 +246,23 @@ def params_study(optima: pd.DataFrame, cells: pd.DataFrame):
         edge = ["black" if s else "none" for s in selected]
         ax.bar(x, dead, 0.7, color=COLORS["deadlock"], edgecolor=edge, linewidth=1.8)
         ax.bar(x, live, 0.7, bottom=dead, color=COLORS["livelock"], edgecolor=edge, linewidth=1.8)
+        if parameter != "tuned":  # the failure share's 95 % Wilson interval, and the baseline's share
+            low, high = wilson_interval(group["failures"], group["runs"])
+            ran = group["runs"].to_numpy() > 0
+            total = (dead + live)[ran]
+            ax.errorbar(x[ran], total, yerr=np.clip([total - 100 * low[ran], 100 * high[ran] - total], 0, None),
+                        fmt="none", ecolor="0.3", elinewidth=0.8, capsize=2)
+            ax.axhline(100 * baseline_share, color="0.4", linestyle="--", linewidth=0.8, zorder=0)
         ax.set_xticks(x, labels, fontsize=7, rotation=30 if len(x) > 4 else 0)
         ax.set_title("final set" if parameter == "tuned" else parameter, fontsize=9)
-        ax.set_ylim(0, top * 1.15)
+        ax.set_ylim(0, min(100.0, top * 1.08))
     for ax in axes[len(panels):]:
         ax.set_visible(False)
     for ax in axes[::columns]:
         ax.set_ylabel("failed runs [%]")
     fig.legend(handles=[_patch(COLORS["deadlock"], "deadlock"), _patch(COLORS["livelock"], "livelock"),
-                        _patch("white", "outlined: selected, (b): baseline value")],
+                        _patch("white", "outlined: selected, (b): baseline value; whiskers: 95 % Wilson "
+                                        "interval; dashed: the baseline")],
                loc="outside lower center", ncols=3, frameon=False)
     fig.suptitle("Parameter study: failed runs per value (one parameter at a time)", fontsize=10)
     return fig

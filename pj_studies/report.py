@@ -268,6 +268,15 @@ def format_optima(optima: pd.DataFrame, runs_per_value: int) -> str:
     return "\n".join(lines)
 
 
+def format_paired(optima: pd.DataFrame) -> str:
+    """One line per selected non-baseline value: fixed, broke and the paired test's p."""
+    chosen = optima[optima["selected"] & (optima["value"] != optima["baseline_value"])]
+    if chosen.empty:
+        return "  every selected value is the baseline's"
+    return "\n".join(f"  {r.parameter}={r.value:g}: fixed {r.fixed}, broke {r.broke}, p = {r.p_paired:.2g}"
+                     for r in chosen.itertuples())
+
+
 # --- the whole report ------------------------------------------------------------------------------
 
 
@@ -345,6 +354,9 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
         files.append(out / "optima.csv")
         sections.append("Optima (failures / deadlocks of the runs per value; * = selected):\n"
                         + format_optima(optima, design.runs) + f"\nTuned set: {describe_optima(optima)}")
+        if optima["selected"].any():
+            sections.append("Selected values against the baseline, scenario by scenario (fixed = baseline failed, "
+                            "value completed; broke = the reverse; exact McNemar p):\n" + format_paired(optima))
 
     if figures:
         files += figs.draw_study(data.study, cells, havs, out, optima=data.extra.get("optima"))

@@ -196,7 +196,7 @@ def run_study(design, out, *, workers: int | None = None, scheduler: str | None 
         if not isinstance(design, ParamsDesign) or outcome.missing:
             return outcome
 
-        rows = store.read_table(columns=["run_id", "parameter", "value", "outcome"]).to_pandas()
+        rows = store.read_table(columns=["run_id", "parameter", "value", "seed", "outcome"]).to_pandas()
         rows = rows[rows["run_id"].isin({t.run_id for t in tasks})]
         optima = pick_optima(rows, design)
         tuned = tuned_params(optima, design)
@@ -225,7 +225,7 @@ def design_tasks(design, store: StudyStore) -> list[RunTask]:
 
     tasks = design.tasks()
     if isinstance(design, ParamsDesign) and not _missing(store, tasks):
-        rows = store.read_table(columns=["run_id", "parameter", "value", "outcome"]).to_pandas()
+        rows = store.read_table(columns=["run_id", "parameter", "value", "seed", "outcome"]).to_pandas()
         rows = rows[rows["run_id"].isin({t.run_id for t in tasks})]
         tasks = tasks + design.tuned_tasks(tuned_params(pick_optima(rows, design), design))
     return tasks

@@ -230,7 +230,7 @@ def params_rows(design, outcomes: dict) -> pd.DataFrame:
     """Rows of a first phase where `outcomes[(parameter, value)]` lists the outcomes of its runs."""
     rows = []
     for (parameter, value), values in outcomes.items():
-        rows += [{"parameter": parameter, "value": value, "outcome": o} for o in values]
+        rows += [{"parameter": parameter, "value": value, "seed": k, "outcome": o} for k, o in enumerate(values)]
     return pd.DataFrame(rows)
 
 
@@ -248,6 +248,10 @@ def test_the_params_study_picks_the_value_with_fewest_failures_then_fewest_deadl
     optima = studies.pick_optima(rows, design)
     chosen = dict(optima.loc[optima["selected"], ["parameter", "value"]].itertuples(index=False))
     assert chosen == {"evade.weight": 3.0, "evade.band": 20.0, "grid.n_phi": 5.0}
+    paired = optima.set_index(["parameter", "value"])
+    assert paired.loc[("evade.weight", 3.0), ["fixed", "broke"]].tolist() == [1, 0]  # seed 1: d -> s
+    assert paired.loc[("evade.weight", 1.0), ["fixed", "broke"]].tolist() == [0, 1]  # seed 0: s -> d
+    assert paired.loc[("evade.band", 10.0), ["fixed", "broke", "p_paired"]].tolist() == [0, 0, 1.0]  # baseline
     assert optima.groupby("parameter")["selected"].sum().eq(1).all()
     tuned = studies.tuned_params(optima, design)
     assert tuned.evade.weight == 3.0 and tuned.evade.band == 20.0 and tuned.grid.n_phi == 5
@@ -301,6 +305,7 @@ def test_the_params_study_saves_the_tuned_set_as_a_loadable_preset(tmp_path, cap
     report = write_report(tmp_path / "study")
     assert (tmp_path / "study" / "report" / "params.png").stat().st_size > 10_000
     assert "evade.weight=3" in report.text
+    assert "evade.weight=3: fixed 2, broke 0, p = 0.5" in report.text  # the baseline failed both scenarios
 
 
 # --- the report ------------------------------------------------------------------------------------------
