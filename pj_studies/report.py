@@ -268,7 +268,7 @@ def format_optima(optima: pd.DataFrame, runs_per_value: int) -> str:
     return "\n".join(lines)
 
 
-def format_paired(optima: pd.DataFrame) -> str:
+def format_selected_against_baseline(optima: pd.DataFrame) -> str:
     """One line per selected non-baseline value: fixed, broke and the paired test's p."""
     chosen = optima[optima["selected"] & (optima["value"] != optima["baseline_value"])]
     if chosen.empty:
@@ -285,6 +285,8 @@ class Report:
     text: str
     files: list[Path]
     cells: pd.DataFrame
+    out: Path | None = None
+    """The folder the tables and figures went to."""
 
 
 def study_cells(data: StudyData) -> tuple[pd.DataFrame, list[str]]:
@@ -322,7 +324,7 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
     header = [f"{data.study} study in {data.root}: {len(data.runs):,} of {data.expected:,} runs finished"
               + (f" ({data.missing:,} missing: rerun `pj study` to finish)" if data.missing else "")]
     if data.runs.empty:
-        return Report("\n".join(header + ["no finished runs yet"]), [], pd.DataFrame())
+        return Report("\n".join(header + ["no finished runs yet"]), [], pd.DataFrame(), out)
     header.append(f"controller params: {design.params_name}; cap {design.max_steps:,} steps; world {design.world}; "
                   f"seeds {design.seed_base}..{design.seed_base + design.runs - 1}")
     errors = data.runs[data.runs["outcome"] == "error"]
@@ -356,9 +358,10 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
                         + format_optima(optima, design.runs) + f"\nTuned set: {describe_optima(optima)}")
         if optima["selected"].any():
             sections.append("Selected values against the baseline, scenario by scenario (fixed = baseline failed, "
-                            "value completed; broke = the reverse; exact McNemar p):\n" + format_paired(optima))
+                            "value completed; broke = the reverse; exact McNemar p):\n"
+                            + format_selected_against_baseline(optima))
 
     if figures:
         files += figs.draw_study(data.study, cells, havs, out, optima=data.extra.get("optima"))
     sections.append("Written: " + ", ".join(str(f.relative_to(out)) for f in files) + f" in {out}")
-    return Report("\n\n".join(sections), files, cells)
+    return Report("\n\n".join(sections), files, cells, out)

@@ -267,9 +267,8 @@ def pick_optima(runs, design: ParamsDesign):
     deadlocks, then to the baseline value, then to the value nearest the baseline, then to the smaller.
 
     Every value meets the baseline's scenarios, so each row also compares it with the baseline scenario by
-    scenario (the paper picks by counts alone; this says how much of a difference is noise): fixed = runs
-    the baseline failed and this value completed, broke = the reverse, and p_paired = the exact McNemar
-    test of fixed vs broke (two-sided binomial test at 1/2; 1 when there is no discordant pair).
+    scenario (the paper picks by counts alone; this says how much of a difference is noise): fixed, broke
+    and p_paired of `pj_studies.paired.paired_outcomes` (the exact McNemar test).
     A parameter is decided only once every one of its values has all `design.runs` runs (a study still
     running, or reported partway, must not pick a value for having no failures yet): until then none of
     its values is selected and its rows have complete = False.
@@ -277,11 +276,11 @@ def pick_optima(runs, design: ParamsDesign):
     runs, failures, deadlocks, livelocks, errors, fixed, broke, p_paired, complete (bool), selected (bool).
     """
     import pandas as pd
-    from scipy.stats import binomtest
+
+    from pj_studies.paired import paired_outcomes
 
     baseline = design.baseline
     base_rows = runs[runs["parameter"] == "baseline"]
-    base_failed = base_rows.set_index("seed")["outcome"] != "success"
     records = []
     for path, values in design.candidates:
         base = parameter_value(baseline, path)
@@ -289,16 +288,12 @@ def pick_optima(runs, design: ParamsDesign):
             rows = base_rows if value == base else runs[(runs["parameter"] == path) &
                                                         (runs["value"] == float(value))]
             outcome = rows["outcome"]
-            failed = rows.set_index("seed")["outcome"] != "success"
-            both = failed.index.intersection(base_failed.index)
-            fixed = int((base_failed[both] & ~failed[both]).sum())
-            broke = int((~base_failed[both] & failed[both]).sum())
+            paired = paired_outcomes(base_rows.set_index("seed")["outcome"], rows.set_index("seed")["outcome"])
             records.append({
                 "parameter": path, "value": float(value), "baseline_value": float(base), "runs": len(rows),
                 "failures": int((outcome != "success").sum()), "deadlocks": int((outcome == "deadlock").sum()),
                 "livelocks": int((outcome == "livelock").sum()), "errors": int((outcome == "error").sum()),
-                "fixed": fixed, "broke": broke,
-                "p_paired": binomtest(fixed, fixed + broke).pvalue if fixed + broke else 1.0,
+                "fixed": paired["fixed"], "broke": paired["broke"], "p_paired": paired["p_paired"],
             })
     table = pd.DataFrame.from_records(records)
     table["complete"] = table.groupby("parameter", sort=False)["runs"].transform("min") >= design.runs

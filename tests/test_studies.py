@@ -92,6 +92,10 @@ def fake_execute_optimum_moves_with_more_seeds(task: RunTask) -> dict:
     return summary_row(task, fake_summary(task, "success" if ok else "deadlock"))
 
 
+def fake_execute_all_but_seed_0_succeed(task: RunTask) -> dict:
+    return summary_row(task, fake_summary(task, "deadlock" if task.seed == 0 else "success"))
+
+
 def results(folder: Path) -> pd.DataFrame:
     runs = load_study(folder).runs
     return runs.drop(columns=TIMING_COLUMNS).sort_values("run_id").reset_index(drop=True)
@@ -419,3 +423,33 @@ def test_a_hav_is_stranded_only_if_it_does_not_stand_at_the_current_goal():
     assert _stranded_fraction([1, 1, 0, 0]) == 0.5  # stuck before the second hand-out: two at goal 0
     assert _stranded_fraction([2, 1, 1, 2]) == 0.5  # second stage: two done, two not at goal 1
     assert _stranded_fraction([0, 0]) == 1.0
+
+
+def test_two_parameter_sets_on_the_same_scenarios_are_compared_scenario_by_scenario(tmp_path, capsys):
+    run_study(tiny_design(runs=6), tmp_path / "ref", workers=1, progress=False, log=lambda _: None,
+              execute=fake_execute_by_seed)  # seeds 0..5: s d l s d l
+    run_study(tiny_design(runs=6, params_name="other"), tmp_path / "new", workers=1, progress=False,
+              log=lambda _: None, execute=fake_execute_all_but_seed_0_succeed)  # d s s s s s
+    assert main(["report", str(tmp_path / "new"), "--no-figures", "--against", str(tmp_path / "ref")]) == 0
+    table = pd.read_csv(tmp_path / "new" / "report" / "against.csv")
+    assert len(table) == 2 and (table["paired_runs"] == 6).all()  # N_H = 1 and 2
+    row = table.iloc[0]
+    # Seeds 1, 2, 4, 5 failed in the reference and complete here; seed 0 is the reverse.
+    assert (row.reference_success, row.success, row.fixed, row.broke) == (2, 5, 4, 1)
+    assert row.p_paired == pytest.approx(0.375)  # 2 · P(X ≤ 1), X ~ Bin(5, 1/2) = 2 · 6/32
+    assert "fixed 4, broke 1, McNemar p = 0.38" in capsys.readouterr().out
+
+
+def test_studies_whose_equal_seeds_are_different_scenarios_are_not_paired(tmp_path, capsys):
+    from pj_studies.paired import compare_studies
+
+    run_study(tiny_design(runs=2), tmp_path / "a", workers=1, progress=False, log=lambda _: None,
+              execute=fake_execute_by_seed)
+    run_study(tiny_design(runs=2, world="plane"), tmp_path / "b", workers=1, progress=False, log=lambda _: None,
+              execute=fake_execute_by_seed)
+    with pytest.raises(ValueError, match="differ in world"):
+        compare_studies(tmp_path / "a", tmp_path / "b")
+    run_study(tiny_design(runs=2, densities=(0.2,)), tmp_path / "c", workers=1, progress=False,
+              log=lambda _: None, execute=fake_execute_by_seed)
+    with pytest.raises(ValueError, match="share no cell"):
+        compare_studies(tmp_path / "a", tmp_path / "c")

@@ -3,6 +3,8 @@
     pj report DIR                 print the per-cell table; write DIR/report/{cells,runs,havs}.* and PNGs
     pj report DIR --out FOLDER    write them elsewhere
     pj report DIR --no-figures    tables only
+    pj report DIR --against REF   also compare with the study in REF on the same scenarios (same cells and
+                                  seeds, e.g. --params tuned against baseline): fixed, broke, McNemar p
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ def register(subparsers) -> None:
     parser.add_argument("dir", metavar="DIR", help="a study folder (holds study.json and runs/)")
     parser.add_argument("--out", metavar="FOLDER", help="where to write tables and figures (default DIR/report)")
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
+    parser.add_argument("--against", metavar="REF",
+                        help="a reference study folder with the same cells and seeds: compare scenario by scenario")
     parser.set_defaults(run=run_command)
 
 
@@ -24,4 +28,12 @@ def run_command(args) -> int:
 
     report = write_report(args.dir, args.out, figures=not args.no_figures)
     print(report.text)
+    if args.against:
+        from pj_studies.paired import compare_studies, format_paired
+
+        table = compare_studies(args.dir, args.against)
+        path = report.out / "against.csv"
+        table.to_csv(path, index=False)
+        print(f"\nAgainst {args.against}, scenario by scenario (fixed = the reference failed, this study "
+              f"completed; broke = the reverse):\n{format_paired(table)}\nWritten: {path}")
     return 0
