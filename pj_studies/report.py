@@ -357,9 +357,18 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
         sections.append("Optima (failures / deadlocks of the runs per value; * = selected):\n"
                         + format_optima(optima, design.runs) + f"\nTuned set: {describe_optima(optima)}")
         if optima["selected"].any():
+            text = format_selected_against_baseline(optima)
+            tuned = data.runs[data.runs["parameter"] == "tuned"]
+            if len(tuned):
+                from pj_studies.paired import paired_outcomes
+
+                base = data.runs[data.runs["parameter"] == "baseline"]
+                final = paired_outcomes(base.set_index("seed")["outcome"], tuned.set_index("seed")["outcome"])
+                text += (f"\n  final (tuned) set: {final['success']} vs {final['reference_success']} of "
+                         f"{final['paired_runs']} completed; fixed {final['fixed']}, broke {final['broke']}, "
+                         f"p = {final['p_paired']:.2g} (the same scenarios it was picked on: in-sample)")
             sections.append("Selected values against the baseline, scenario by scenario (fixed = baseline failed, "
-                            "value completed; broke = the reverse; exact McNemar p):\n"
-                            + format_selected_against_baseline(optima))
+                            "value completed; broke = the reverse; exact McNemar p):\n" + text)
 
     if figures:
         files += figs.draw_study(data.study, cells, havs, out, optima=data.extra.get("optima"))

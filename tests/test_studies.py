@@ -310,6 +310,7 @@ def test_the_params_study_saves_the_tuned_set_as_a_loadable_preset(tmp_path, cap
     assert (tmp_path / "study" / "report" / "params.png").stat().st_size > 10_000
     assert "evade.weight=3" in report.text
     assert "evade.weight=3: fixed 2, broke 0, p = 0.5" in report.text  # the baseline failed both scenarios
+    assert "final (tuned) set: 2 vs 0 of 2 completed; fixed 2, broke 0" in report.text
 
 
 # --- the report ------------------------------------------------------------------------------------------
