@@ -18,8 +18,8 @@ raise (error runs are counted apart):
                                        reached its first goal in a run stuck before the second hand-out is
                                        not stranded), averaged over deadlocked (livelocked) runs
     path_deviation, avg_speed          per run the mean over HAVs, then the mean over runs
-    jackknife_runs, collision_runs,    share of runs with at least one such event
-    chain_collision_runs
+    jackknife_runs, collision_runs,    share of runs with at least one such event (the tables print the
+    chain_collision_runs               counts, *_run_count: a single run in thousands must not round to 0)
 
 Written to DIR/report/: cells.csv and cells.parquet (that table), runs.parquet (one row per run),
 havs.parquet (one row per HAV), and PNG figures (`pj_studies.figures`); avoid-jack adds comparison.csv
@@ -176,7 +176,9 @@ def cell_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
         record["path_deviation"] = float(finished["mean_path_deviation"].mean()) if n else math.nan
         record["avg_speed"] = float(finished["mean_avg_speed"].mean()) if n else math.nan
         for event in ("jackknife", "collision", "chain_collision"):
-            record[f"{event}_runs"] = float((finished[f"{event}_events"] > 0).mean()) if n else math.nan
+            count = int((finished[f"{event}_events"] > 0).sum())
+            record[f"{event}_runs"] = count / n if n else math.nan
+            record[f"{event}_run_count"] = count
         record["mean_steps"] = float(finished["steps"].mean()) if n else math.nan
         record["wall_time_s"] = float(group["wall_time_s"].sum())
         records.append(record)
@@ -200,7 +202,9 @@ def avoid_jack_comparison(cells: pd.DataFrame) -> pd.DataFrame:
             "n_havs": int(row.n_havs), "density": row.density, "runs": row.runs,
             "completion": row.success, "completion_lo": row.success_lo, "completion_hi": row.success_hi,
             "jackknife_runs": row.jackknife_runs, "collision_runs": row.collision_runs,
-            "chain_collision_runs": row.chain_collision_runs, "deadlock": row.deadlock, "livelock": row.livelock,
+            "chain_collision_runs": row.chain_collision_runs, "jackknife_run_count": row.jackknife_run_count,
+            "collision_run_count": row.collision_run_count, "chain_collision_run_count": row.chain_collision_run_count,
+            "deadlock": row.deadlock, "livelock": row.livelock,
             "paper_prevent_jack": paper.get("prevent_jack", math.nan),
             "paper_avoid_jack": paper.get("avoid_jack", math.nan),
         })
@@ -235,8 +239,9 @@ def format_cells(cells: pd.DataFrame, keys: list[str]) -> str:
                                           for _, r in cells.iterrows()]
     shown["path dev"] = [_num(v) for v in cells["path_deviation"]]
     shown["speed m/s"] = [_num(v) for v in cells["avg_speed"]]
-    shown["jk/coll %"] = [f"{_pct(j)}/{_pct(c)}" for j, c in zip(cells["jackknife_runs"], cells["collision_runs"],
-                                                                    strict=True)]
+    # Counts, not shares: one run in 2,500 is a finding, and "0.0 %" would hide it.
+    shown["jk/coll/chain runs"] = [f"{j}/{c}/{h}" for j, c, h in zip(
+        cells["jackknife_run_count"], cells["collision_run_count"], cells["chain_collision_run_count"], strict=True)]
     if "selected" in cells:
         shown["picked"] = np.where(cells["selected"].fillna(False).astype(bool), "*", "")
     return shown.to_string(index=False)
@@ -248,9 +253,9 @@ def format_comparison(comparison: pd.DataFrame) -> str:
         "completion %": [_pct(r.completion, r.completion_lo, r.completion_hi) for r in comparison.itertuples()],
         "paper PJ %": [_pct(v) for v in comparison["paper_prevent_jack"]],
         "Avoid-Jack %": [_pct(v) for v in comparison["paper_avoid_jack"]],
-        "jackknife runs %": [_pct(v) for v in comparison["jackknife_runs"]],
-        "collision runs %": [_pct(v) for v in comparison["collision_runs"]],
-        "chain coll. runs %": [_pct(v) for v in comparison["chain_collision_runs"]],
+        "jackknife runs": comparison["jackknife_run_count"],
+        "footprint overlap runs": comparison["collision_run_count"],
+        "chain collision runs": comparison["chain_collision_run_count"],
     })
     return shown.to_string(index=False)
 

@@ -96,6 +96,12 @@ def fake_execute_all_but_seed_0_succeed(task: RunTask) -> dict:
     return summary_row(task, fake_summary(task, "deadlock" if task.seed == 0 else "success"))
 
 
+def fake_execute_seed_1_overlaps(task: RunTask) -> dict:
+    summary = fake_summary(task, "success")
+    summary["collision_events"] = int(task.seed == 1)
+    return summary_row(task, summary)
+
+
 def results(folder: Path) -> pd.DataFrame:
     runs = load_study(folder).runs
     return runs.drop(columns=TIMING_COLUMNS).sort_values("run_id").reset_index(drop=True)
@@ -454,3 +460,11 @@ def test_studies_whose_equal_seeds_are_different_scenarios_are_not_paired(tmp_pa
               log=lambda _: None, execute=fake_execute_by_seed)
     with pytest.raises(ValueError, match="share no cell"):
         compare_studies(tmp_path / "a", tmp_path / "c")
+
+
+def test_a_single_run_with_an_overlap_among_many_is_counted_not_rounded_away(tmp_path):
+    run_study(tiny_design(sizes=(2,), runs=300), tmp_path, workers=1, progress=False, log=lambda _: None,
+              execute=fake_execute_seed_1_overlaps)
+    report = write_report(tmp_path, figures=False)
+    assert report.cells["collision_run_count"].tolist() == [1]
+    assert "0/1/0" in report.text  # jackknife / footprint overlap / chain collision runs; 1/300 is "0.3 %"
