@@ -46,7 +46,8 @@ def compare_studies(root: str | Path, reference_root: str | Path) -> pd.DataFram
 
     Cells are matched by (N_H, ρ) for swarm and avoid-jack studies (either kind against either) and by
     (parameter, value) for params studies; runs by seed. ValueError if the studies cannot be paired
-    (different world or goal count, which would make equal seeds different scenarios) or share no cell.
+    (different world or goal count, which would make equal seeds different scenarios) or share no
+    (cell, seed) pair.
     """
     from pj_studies.report import load_study
 
@@ -65,13 +66,12 @@ def compare_studies(root: str | Path, reference_root: str | Path) -> pd.DataFram
         match = reference.runs
         for key, value in zip(keys, cell_keys, strict=True):
             match = match[match[key].isna()] if pd.isna(value) else match[match[key] == value]
-        if match.empty:
-            continue
-        record = dict(zip(keys, cell_keys, strict=True))
-        record.update(paired_outcomes(match.set_index("seed")["outcome"], group.set_index("seed")["outcome"]))
-        records.append(record)
+        paired = paired_outcomes(match.set_index("seed")["outcome"], group.set_index("seed")["outcome"])
+        if paired["paired_runs"]:
+            records.append({**dict(zip(keys, cell_keys, strict=True)), **paired})
     if not records:
-        raise ValueError(f"{str(data.root)!r} and {str(reference.root)!r} share no cell to compare")
+        raise ValueError(f"{str(data.root)!r} and {str(reference.root)!r} share no cell and seed to compare "
+                         "(same cells, and --seed-base ranges that overlap)")
     table = pd.DataFrame.from_records(records)
     table["params"], table["reference_params"] = data.design.params_name, reference.design.params_name
     return table

@@ -460,6 +460,10 @@ def test_studies_whose_equal_seeds_are_different_scenarios_are_not_paired(tmp_pa
               log=lambda _: None, execute=fake_execute_by_seed)
     with pytest.raises(ValueError, match="share no cell"):
         compare_studies(tmp_path / "a", tmp_path / "c")
+    run_study(tiny_design(runs=2, seed_base=100), tmp_path / "d", workers=1, progress=False,
+              log=lambda _: None, execute=fake_execute_by_seed)  # same cells, other seeds: nothing to pair
+    with pytest.raises(ValueError, match="share no cell and seed"):
+        compare_studies(tmp_path / "a", tmp_path / "d")
 
 
 def test_a_single_run_with_an_overlap_among_many_is_counted_not_rounded_away(tmp_path):
