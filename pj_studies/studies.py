@@ -281,6 +281,7 @@ def pick_optima(runs, design: ParamsDesign):
 
     baseline = design.baseline
     base_rows = runs[runs["parameter"] == "baseline"]
+    base_outcomes = base_rows.set_index("seed")["outcome"]
     records = []
     for path, values in design.candidates:
         base = parameter_value(baseline, path)
@@ -288,7 +289,7 @@ def pick_optima(runs, design: ParamsDesign):
             rows = base_rows if value == base else runs[(runs["parameter"] == path) &
                                                         (runs["value"] == float(value))]
             outcome = rows["outcome"]
-            paired = paired_outcomes(base_rows.set_index("seed")["outcome"], rows.set_index("seed")["outcome"])
+            paired = paired_outcomes(base_outcomes, rows.set_index("seed")["outcome"])
             records.append({
                 "parameter": path, "value": float(value), "baseline_value": float(base), "runs": len(rows),
                 "failures": int((outcome != "success").sum()), "deadlocks": int((outcome == "deadlock").sum()),
