@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pj_core import budget, kinematics
-from pj_core.behaviors.braking import braking_rollout, swept_collision_danger
+from pj_core.behaviors.braking import braking_rollout, braking_sweeps, clearance_danger, swept_gaps
 from pj_core.behaviors.collision import collision_danger
 from pj_core.behaviors.evade import evade_interest, separation_penalty
 from pj_core.behaviors.feasibility import friction_danger, goal_speed_danger
@@ -429,17 +429,34 @@ class PreventJack:
         braking = (self.braking_deceleration[index], self.braking_latency[index], self.steering_rate[index])
         wheelbase = self.lengths[index, 0]
         collision = np.zeros(np.shape(speed))
+        # The others' footprints swept along their estimated velocities: over this rollout's horizon, or over
+        # their own braking reach (`others_brake`). Before any velocity is known (the first observation) each
+        # other footprint is grown by its braking reach at v^max: it may be coming at full speed.
+        if physical.others_brake:
+            sweeps = braking_sweeps(velocities, self.braking_latency, self.braking_deceleration)
+            sweep_length = np.hypot(sweeps[:, 0], sweeps[:, 1])[None, :]
+        else:
+            sweep_length = np.hypot(velocities[:, 0], velocities[:, 1])[None, :] * self.braking_horizon[index][:, None]
+        unknown = self.braking_reach if (physical.closing_motion and self.previous_positions is None) else None
         # A rollout stays within the HAV's braking reach of its rear axle and another's swept footprint
-        # within |u_h|·T of its own: rows with nobody that close are exactly 0 without a rollout.
-        closing = np.hypot(velocities[:, 0], velocities[:, 1])[None, :] * self.braking_horizon[index][:, None]
-        rows = np.flatnonzero((gap <= self.braking_reach[index][:, None] + closing).any(axis=1))
+        # within its sweep of its own: rows with nobody that close (clearance included) are exactly 0.
+        near = self.braking_reach[index][:, None] + sweep_length + physical.clearance
+        if unknown is not None:
+            near = near + unknown[None, :]
+        rows = np.flatnonzero((gap <= near).any(axis=1))
         if len(rows):
             sub = index[rows]
             samples, horizon = braking_rollout(obs.rear_axle[sub], obs.headings[sub, 0], wheelbase[rows],
                                                hold[rows], steering[rows], current[rows],
                                                tuple(limit[rows] for limit in braking), self.braking_times)
-            collision[rows] = swept_collision_danger(samples, horizon, sub, obs.rear_axle, velocities,
-                                                     self.radii, self.world)
+            if not physical.others_brake:
+                sweeps = velocities[None, None, :, :] * horizon[:, :, None, None]
+            gaps = swept_gaps(samples, sub, obs.rear_axle, sweeps, self.radii, self.world)
+            if unknown is not None:
+                gaps = gaps - unknown[None, None, :]
+            # Where each rollout comes to rest: an action inside the clearance must end further away than now.
+            escape_gaps = self._separations(samples[:, :, -1], sub, obs.rear_axle) if physical.clearance > 0 else None
+            collision[rows] = clearance_danger(gaps, escape_gaps, gap[rows], physical.clearance)
         dangers = {
             "collision": collision,
             "friction": friction_danger(hold, steering, wheelbase, self.lateral_acceleration[index]),
@@ -482,6 +499,15 @@ class PreventJack:
             turn = self.steering_rate[index] * dt
             steering = current + np.clip(steering - current, -turn, turn)
         return speed, steering
+
+    def _separations(self, points, index, positions):
+        """(k, A, H) separations ‖q − p_h‖ − (d_i + d_h) [m] of rear-axle points q (k, A, 2) of HAVs `index` to
+        the footprints of every HAV at `positions` (H, 2); +inf to oneself."""
+        offsets = self.world.displacement(points[:, :, None, :], positions[None, None, :, :])
+        reach = self.radii[index][:, None, None] + self.radii[None, None, :]
+        gap = np.hypot(offsets[..., 0], offsets[..., 1]) - reach
+        gap[np.arange(len(index)), :, index] = np.inf
+        return gap
 
     def _gaps(self, obs: Observation, index):
         """(len(index), H) separations g = ‖p_i − p_h‖ − (d_i + d_h) [m] of HAVs `index` to all; inf to oneself."""

@@ -239,7 +239,12 @@ class PhysicalParams:
 
     - braking rollout: the action's speed held for t_l, then braking at a_b to rest, the steering
       ramping from the current φ toward the action's φ at φ̇^max; danger where the footprint swept along
-      it meets another HAV's footprint swept along that HAV's estimated velocity over the same horizon;
+      it meets another HAV's footprint swept along that HAV's estimated velocity (over that HAV's own
+      braking reach with `others_brake`: it brakes too; over this rollout's horizon without), or comes
+      within the clearance c of it without coming to rest further away than it is now (so HAVs stop c
+      apart and keep room to turn away: with c = 0 two HAVs that braked to footprint contact can only
+      deadlock); before any velocity is known (the first step) the others' footprints are grown by their
+      braking reach at v^max;
     - jackknife: the articulation predicted along the same rollout, against δ^max_p (replaces the
       paper's one-step check, which steers instantly);
     - friction: an action with v² tan|φ| / l0 > a_lat is blocked;
@@ -262,6 +267,9 @@ class PhysicalParams:
     prediction_distance   -        [m]      largest arc length of one RK4 step of the predicted articulation
     closing_motion        bool              sweep the others along their estimated velocities (else
                                             they stand where they are, as in the paper)
+    others_brake          bool              sweep each other HAV over its own braking reach
+                                            |u_h| t_l + |u_h|² / (2 a_b), not |u_h| T
+    clearance             c        [m]      separation an action may enter only to come to rest further away
     goal_slowdown         bool              block speeds above max(√(2 a_b d_goal), v_1)
     shape_commands        bool              the executed speed falls by at most a_b·Δt and the steering
                                             moves by at most φ̇^max·Δt per step, so that the HAV (in the
@@ -287,10 +295,15 @@ class PhysicalParams:
     closing_motion: bool = True
     goal_slowdown: bool = True
     shape_commands: bool = True
+    others_brake: bool = True
+    # Room for a 1.8 m baggage tractor standing next to another train to turn away at 1-2 m/s with its
+    # steering ramping at 35 °/s (three-havs deadlocked at 0.09 m with c = 0); ours, not tuned.
+    clearance: float = 2.0
 
     def __post_init__(self) -> None:
         _check_limits(self, "PhysicalParams")
         _positive("PhysicalParams", prediction_distance=self.prediction_distance)
+        _non_negative("PhysicalParams", clearance=self.clearance)
 
     @property
     def limits(self) -> VehicleLimits:

@@ -11,6 +11,7 @@ import pytest
 from observations import observe
 
 from pj_app.scenarios import load as load_scenario
+from pj_core.behaviors.braking import clearance_danger
 from pj_core.behaviors.jackknife import predicted_jackknife_danger
 from pj_core.controller import Decision, PreventJack
 from pj_core.params import (
@@ -133,32 +134,75 @@ def collision_map(gap, params=PHYSICAL, limits=None, speed=4.0):
     return controller.decide(obs, with_maps=True).maps["collision"][0]
 
 
-def test_a_train_at_4_m_s_is_blocked_at_its_braking_distance_not_at_2_m():
-    reach = braking_distance(4.0)  # 0.3 s · 4 m/s + 16 / 3 m = 6.53 m
+def test_a_train_at_4_m_s_is_blocked_at_its_braking_distance_and_clearance_not_at_2_m():
+    reach = braking_distance(4.0) + LIMITS.clearance  # 0.3 s · 4 m/s + 16 / 3 m + 2 m = 8.53 m
     assert collision_map(reach - 0.1)[-1, STRAIGHT] == 1
     assert collision_map(reach + 0.1)[-1, STRAIGHT] == 0
     assert collision_map(2.5, params=load_preset("baggage-tractor"))[-1, STRAIGHT] == 0  # the paper's 2 m
+    without = PHYSICAL.replace("physical.clearance", 0.0)
+    assert collision_map(braking_distance(4.0) + 0.1, params=without)[-1, STRAIGHT] == 0
 
 
 def test_a_slower_action_is_blocked_later_and_standing_never():
-    # 2 m/s from standstill: 0.6 + 4/3 = 1.93 m
-    gap = braking_distance(2.0) + 0.1
+    # 2 m/s from standstill: 0.6 + 4/3 + 2 = 3.93 m
+    gap = braking_distance(2.0) + LIMITS.clearance + 0.1
     speeds = list(SPEEDS)
     danger = collision_map(gap, speed=0.0)
     assert danger[speeds.index(2.0), STRAIGHT] == 0 and danger[speeds.index(3.0), STRAIGHT] == 1
     assert (danger[0] == 0).all()
 
 
+def abeam_collision_map(beyond, params=PHYSICAL):
+    """HAV 0 (l0 = 4 m, standing, steering straight) with HAV 1 standing abeam on its right, `beyond` metres
+    beyond footprint contact."""
+    controller = PreventJack([TRUCK, TRUCK], params)
+    obs = observe([[0.0, 0.0], [0.0, -(12.0 + beyond)]], [[0.0, 0.0], [0.0, 0.0]], active=[True, False])
+    moving_at(controller, obs, [[0.0, 0.0], [0.0, 0.0]])
+    return controller.decide(obs, with_maps=True).maps["collision"][0]
+
+
+def test_inside_the_clearance_only_actions_that_come_to_rest_further_away_are_allowed():
+    # 1 m beyond contact, inside the 2 m clearance: the sharp right turns at 3 and 4 m/s (toward HAV 1) come
+    # to rest closer than now and are blocked; straight on, left, and the slow right turns end further away.
+    speeds, right = list(SPEEDS), 0
+    inside = abeam_collision_map(1.0)
+    assert (inside[[speeds.index(3.0), speeds.index(4.0)], right] == 1).all()
+    assert inside.sum() == 2
+    assert (abeam_collision_map(1.0, PHYSICAL.replace("physical.clearance", 0.0)) == 0).all()  # no contact
+    assert (abeam_collision_map(3.0) == 0).all()  # outside the clearance all along
+
+
+def test_the_clearance_rule_blocks_contact_always_and_closeness_unless_the_action_leads_away():
+    gaps = np.array([[[-0.1], [0.5], [0.5], [2.5]]])  # (k=1, A=4, H=1) smallest separations along the rollouts
+    rest = np.array([[[3.0], [1.5], [0.5], [2.5]]])  # where each comes to rest
+    danger = clearance_danger(gaps, rest, np.array([[1.0]]), clearance=2.0)
+    assert danger.tolist() == [[1.0, 0.0, 1.0, 0.0]]
+    assert clearance_danger(gaps, rest, np.array([[1.0]]), clearance=0.0).tolist() == [[1.0, 0.0, 0.0, 0.0]]
+
+
+def test_before_any_velocity_is_known_the_others_may_be_coming_at_full_speed():
+    # Two HAVs standing face to face 5 m apart at the first step: each might be driving at the other, so
+    # neither starts toward it (in the twin, seed 83 of the avoid-jack study overlapped this way).
+    obs = observe([[0.0, 0.0], [17.0, 0.0]], [[0.0, 0.0], [math.pi, math.pi]],
+                  goals=[[300.0, 0.0, 0.0], [-300.0, 0.0, math.pi]])
+    controller = PreventJack([TRUCK, TRUCK], PHYSICAL)
+    first = controller.decide(obs, with_maps=True)
+    assert (first.maps["collision"][:, 1:, STRAIGHT] == 1).all() and (first.speed == 0).all()
+    second = controller.decide(obs, with_maps=True)  # both stood: their velocities are now known to be 0
+    assert (second.maps["collision"][:, 1, STRAIGHT] == 0).all()
+
+
 def test_a_hav_with_weaker_brakes_of_its_own_is_blocked_earlier():
     weak = VehicleLimits(braking_deceleration=1.0, braking_latency=0.3, steering_rate=math.radians(35.0),
                          lateral_acceleration=3.924, articulation_limit=math.radians(75.0))
-    gap = braking_distance(4.0) + 0.5  # free with 1.5 m/s², not with 1.0 m/s² (8 + 1.2 m)
+    gap = braking_distance(4.0) + LIMITS.clearance + 0.5  # free with 1.5 m/s², not with 1.0 m/s² (8 + 1.2 + 2 m)
     assert collision_map(gap)[-1, STRAIGHT] == 0
     assert collision_map(gap, limits=[weak, LIMITS.limits])[-1, STRAIGHT] == 1
 
 
-def head_on_blocked(gap, closing_motion):
-    params = PHYSICAL.replace("physical.closing_motion", closing_motion)
+def head_on_blocked(gap, closing_motion, others_brake=True):
+    params = PHYSICAL.replace("physical.closing_motion", closing_motion).replace("physical.others_brake",
+                                                                                 others_brake)
     controller = PreventJack([TRUCK, TRUCK], params)
     obs = observe([[0.0, 0.0], [12.0 + gap, 0.0]], [[0.0, 0.0], [math.pi, math.pi]],
                   goals=[[300.0, 0.0, 0.0], [-300.0, 0.0, math.pi]])
@@ -168,12 +212,15 @@ def head_on_blocked(gap, closing_motion):
 
 
 def test_two_havs_head_on_are_each_blocked_earlier_when_the_others_motion_is_foreseen():
-    # Without it each sees the other standing: blocked within 6.53 m. With it the other's footprint
-    # sweeps 4 m/s · 2.97 s = 11.9 m more: blocked within 18.4 m.
+    # Without it each sees the other standing: blocked within 6.53 + 2 m. With it the other's footprint
+    # sweeps the other's own braking reach, 6.53 m more: blocked within 15.1 m. Swept along its velocity
+    # over this HAV's whole horizon instead (`others_brake` off): 4 m/s · 2.97 s = 11.9 m, within 20.4 m.
     assert head_on_blocked(10.0, closing_motion=True).all()
     assert not head_on_blocked(10.0, closing_motion=False).any()
-    assert head_on_blocked(6.0, closing_motion=False).all()
-    assert not head_on_blocked(19.0, closing_motion=True).any()
+    assert head_on_blocked(8.0, closing_motion=False).all()
+    assert not head_on_blocked(15.5, closing_motion=True).any()
+    assert head_on_blocked(15.5, closing_motion=True, others_brake=False).all()
+    assert not head_on_blocked(20.8, closing_motion=True, others_brake=False).any()
 
 
 # -- goal slowdown, friction, braking with the steering kept ------------------------------------------------

@@ -10,9 +10,11 @@ HAV stops at once. Here each action (v, φ) is rolled out as the escape it leave
 
 and the truck's rear axle follows an exact arc of curvature tan φ(t_mid) / l0 over each time sample.
 Its footprint (radius d_i) swept along that rollout is tested against every other HAV's footprint
-(radius d_h) swept along the other's estimated velocity u_h over the same horizon, the segment
-p_h + u_h·[0, T]: the danger is the number of HAVs whose swept footprint it meets. With u_h = 0 this is
-the paper's check on a longer, braking rollout. A v = 0 action is never blocked (the caller sets it).
+(radius d_h) swept along the other's estimated velocity u_h: over the same horizon, the segment
+p_h + u_h·[0, T], or over the other's own braking reach (it brakes too, `braking_sweeps`). The danger is
+the number of HAVs whose swept footprint it meets, or, with a clearance c, comes within c of without
+coming to rest further away than it is now (`clearance_danger`). With u_h = 0 and c = 0 this is the
+paper's check on a longer, braking rollout. A v = 0 action is never blocked (the caller sets it).
 """
 
 from __future__ import annotations
@@ -66,6 +68,28 @@ def braking_rollout(rear_axle, heading, wheelbase, speed, steering, current_stee
     return samples, latency + np.asarray(speed, dtype=float) / deceleration
 
 
+def swept_gaps(samples, own, positions, sweeps, radii, world: World):
+    """Smallest separation g = ‖p − q‖ − (d_i + d_h) [m] between each rollout and each other HAV's footprint
+    swept along the segment q ∈ p_h + sweep_h·[0, 1].
+
+    samples: (k, A, S, 2) rear-axle rollout samples of A actions of each of k HAVs [m];
+    own: (k,) index of each rolling HAV in `positions`; positions: (H, 2) rear axles [m];
+    sweeps: the other HAVs' sweep vectors [m], broadcastable to (k, A, H, 2); radii: (H,) d_i [m].
+    returns (k, A, H) the smallest separation along each rollout; +inf to oneself. g ≤ 0: the footprints meet.
+    """
+    own = np.asarray(own)
+    offset = world.displacement(positions[None, None, None, :, :], samples[:, :, :, None, :])  # (k, A, S, H, 2)
+    sweep = np.broadcast_to(sweeps, (*samples.shape[:2], len(positions), 2))[:, :, None]
+    length2 = (sweep ** 2).sum(axis=-1)
+    along = np.clip((offset * sweep).sum(axis=-1) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
+    closest = offset - along[..., None] * sweep
+    distance = np.hypot(closest[..., 0], closest[..., 1])  # (k, A, S, H)
+    reach = radii[own][:, None] + radii[None, :]
+    gaps = (distance - reach[:, None, None, :]).min(axis=2)  # (k, A, H)
+    gaps[np.arange(len(own)), :, own] = np.inf
+    return gaps
+
+
 def swept_collision_danger(samples, horizon, own, positions, velocities, radii, world: World):
     """Number of other HAVs whose footprint, swept along its velocity over [0, T], each rollout meets.
 
@@ -74,14 +98,33 @@ def swept_collision_danger(samples, horizon, own, positions, velocities, radii, 
     positions: (H, 2) rear axles [m]; velocities: (H, 2) estimated rear-axle velocities u_h [m/s];
     radii: (H,) d_i [m]. returns (k, A) danger, a count >= 0.
     """
-    own = np.asarray(own)
-    offset = world.displacement(positions[None, None, None, :, :], samples[:, :, :, None, :])  # (k, A, S, H, 2)
-    sweep = (np.asarray(velocities)[None, None, :, :] * np.asarray(horizon)[:, :, None, None])[:, :, None]
-    length2 = (sweep ** 2).sum(axis=-1)
-    along = np.clip((offset * sweep).sum(axis=-1) / np.where(length2 > 0, length2, 1.0), 0.0, 1.0)
-    closest = offset - along[..., None] * sweep
-    distance = np.hypot(closest[..., 0], closest[..., 1])  # (k, A, S, H)
-    reach = radii[own][:, None] + radii[None, :]
-    reach[np.arange(len(own)), own] = -np.inf
-    hits = (distance <= reach[:, None, None, :]).any(axis=2)  # (k, A, H)
-    return hits.sum(axis=-1).astype(float)
+    sweeps = np.asarray(velocities)[None, None, :, :] * np.asarray(horizon)[:, :, None, None]
+    return (swept_gaps(samples, own, positions, sweeps, radii, world) <= 0).sum(axis=-1).astype(float)
+
+
+def braking_sweeps(velocities, latency, deceleration):
+    """Each HAV's footprint sweep if it brakes too: along its velocity u_h over its braking reach
+    |u_h|·t_l + |u_h|² / (2 a_b). velocities: (H, 2) [m/s]; latency, deceleration: (H,). returns (H, 2) [m]."""
+    velocities = np.asarray(velocities, dtype=float)
+    speed = np.hypot(velocities[:, 0], velocities[:, 1])
+    reach = speed * np.asarray(latency) + speed ** 2 / (2 * np.asarray(deceleration))
+    scale = np.divide(reach, speed, out=np.zeros_like(speed), where=speed > 0)
+    return velocities * scale[:, None]
+
+
+def clearance_danger(gaps, escape_gaps, current_gaps, clearance: float):
+    """Number of other HAVs each action comes too close to, with a clearance and an escape (ours, SPEC 7a).
+
+    An action meets HAV h when its braking rollout's footprint meets h's swept footprint (g ≤ 0), or when
+    it comes within the clearance c of it (g < c) without leading away: its rollout held over the escape
+    distance ends further from h than the HAV is now. So HAVs stop c apart, and a HAV inside c may still
+    turn away from h, never into contact.
+
+    gaps: (k, A, H) smallest separations along the braking rollouts; escape_gaps: (k, A, H) the
+    separation at the end of the held rollouts; current_gaps: (k, H) separations now [m]; clearance c [m].
+    returns (k, A) danger, a count >= 0.
+    """
+    meets = gaps <= 0
+    if clearance > 0:
+        meets |= (gaps < clearance) & ~(escape_gaps > np.asarray(current_gaps)[:, None, :])
+    return meets.sum(axis=-1).astype(float)
