@@ -270,6 +270,7 @@ class PhysicalParams:
     others_brake          bool              sweep each other HAV over its own braking reach
                                             |u_h| t_l + |u_h|² / (2 a_b), not |u_h| T
     clearance             c        [m]      separation an action may enter only to come to rest further away
+    escape_distance       d_esc    [m]      or to end further away when held over d_esc (0: rest point only)
     goal_slowdown         bool              block speeds above max(√(2 a_b d_goal), v_1)
     shape_commands        bool              the executed speed falls by at most a_b·Δt and the steering
                                             moves by at most φ̇^max·Δt per step, so that the HAV (in the
@@ -299,11 +300,12 @@ class PhysicalParams:
     # Room for a 1.8 m baggage tractor standing next to another train to turn away at 1-2 m/s with its
     # steering ramping at 35 °/s (three-havs deadlocked at 0.09 m with c = 0); ours, not tuned.
     clearance: float = 2.0
+    escape_distance: float = 0.0
 
     def __post_init__(self) -> None:
         _check_limits(self, "PhysicalParams")
         _positive("PhysicalParams", prediction_distance=self.prediction_distance)
-        _non_negative("PhysicalParams", clearance=self.clearance)
+        _non_negative("PhysicalParams", clearance=self.clearance, escape_distance=self.escape_distance)
 
     @property
     def limits(self) -> VehicleLimits:
