@@ -31,8 +31,8 @@ import numpy as np
 from pj_core import kinematics
 from pj_core.actuation import ActuatorModel, CommandShaper, ServoLag
 from pj_core.checks import require_positive
-from pj_core.controller import PreventJack
 from pj_core.params import ControllerParams, VehicleLimits
+from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 
@@ -65,12 +65,14 @@ class ActuatedTwin:
     scenario, params, run: as for `pj_core.twin.Twin`. actuators: one `ActuatorModel` per HAV (or one for
     all). substep [s]: the physics timestep, dividing Δt; sample_rate [Hz]: the sensing rate, its period a
     whole number of substeps (the physics' PhysicsParams.timestep and sample_rate). limits: each HAV's
-    `VehicleLimits` for the physical controller (None: the preset's defaults; see `PreventJack`).
+    `VehicleLimits` for the physical controller (None: the preset's defaults; see `PreventJack`). controller:
+    None = PreventJack, or any controller of `pj_core.protocol` (a `ControllerSpec`), given `limits` too.
     """
 
     def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None, *,
                  actuators: ActuatorModel | Sequence[ActuatorModel], substep: float, sample_rate: float,
-                 limits: Sequence[VehicleLimits] | None = None):
+                 limits: Sequence[VehicleLimits] | None = None,
+                 controller: ControllerSpec | Controller | None = None):
         require_positive("ActuatedTwin", substep=substep, sample_rate=sample_rate)
         self.scenario = scenario
         self.params = params or ControllerParams()
@@ -88,7 +90,8 @@ class ActuatedTwin:
                 self.sample_every * substep * sample_rate - 1.0) > 1e-9:
             raise ValueError(f"ActuatedTwin.substep {substep!r} s must divide the control step {dt} s and the "
                              f"sampling period {1 / sample_rate} s")
-        self.controller = PreventJack([h.geometry for h in scenario.havs], self.params, scenario.world, limits)
+        self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
+                                                                  scenario.world, self.params, limits))
 
     def _actuator_state(self) -> _Actuators:
         return _Actuators(self.actuators, self.params.grid.phi_max, self.substep)
@@ -113,13 +116,18 @@ class ActuatedTwin:
     def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:
         """Simulate until success, deadlock or the step cap (the arguments as for `Twin.run`)."""
         monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
+        self.controller.reset()
+        return drive(self.steps(monitor, on_step), self.controller, self.params.grid, monitor.wants_maps)
+
+    def steps(self, monitor: RunMonitor, on_step=None):
+        """The run as a generator (as `Twin.steps`): yields each control step's observation, receives the decision,
+        returns the RunResult."""
         truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
         actuators = self._actuator_state()
-        self.controller.reset()
         timing = {"actuated_s": 0.0, "controller_s": 0.0}
         for step in range(self.run_params.max_steps):
             started = time.perf_counter()
-            decision = self.controller.decide(monitor.observe(sensed), with_maps=monitor.wants_maps)
+            decision = yield monitor.observe(sensed)
             timing["controller_s"] += time.perf_counter() - started
             if on_step is not None:
                 on_step(step, decision)

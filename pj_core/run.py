@@ -31,7 +31,7 @@ import numpy as np
 
 from pj_core import budget, metrics
 from pj_core.checks import is_finite_number, require
-from pj_core.controller import Decision, Observation, PreventJack
+from pj_core.controller import Decision, Observation
 from pj_core.params import ControllerParams
 from pj_core.scenario import Scenario
 from pj_core.vehicle import MAX_TRAILERS, articulation, pad_lengths, wrap_angle
@@ -133,6 +133,8 @@ class RunMonitor:
         self.context_blocked: list[np.ndarray] = []
         self.paths: list[dict[str, Any]] = []
         self.steps = 0
+        self.final_state: FleetState | None = None
+        """The state `result` was given: the run's last state (the environments' last observation)."""
         self.outcome = "livelock"
         self.started = time.perf_counter()
 
@@ -146,8 +148,9 @@ class RunMonitor:
         return Observation(state.rear_axle.copy(), state.headings.copy(), self.goals[:, self.stage],
                            np.full(n, self.stage), ~self.arrived)
 
-    def record(self, step: int, state: FleetState, decision: Decision, controller: PreventJack) -> None:
-        """Log the state and the decision taken from it."""
+    def record(self, step: int, state: FleetState, decision: Decision, controller) -> None:
+        """Log the state and the decision taken from it (controller: any of `pj_core.protocol`; its planned paths
+        are logged when it has `followers`)."""
         if self.record_trace:
             self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived,
                             decision.goal_steering, decision.evading)
@@ -155,7 +158,8 @@ class RunMonitor:
         self.counts["rechecks"] += int(decision.rechecked_failed.sum())
         for i in np.flatnonzero(decision.replanned):
             self.events.append({"step": step, "hav": int(i), "event": "replan"})
-            follower = controller.followers[i]
+            followers = getattr(controller, "followers", None)
+            follower = followers[i] if followers is not None else None
             if self.record_trace and follower is not None:
                 self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
         for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
@@ -217,15 +221,18 @@ class RunMonitor:
             return self.outcome
         return None
 
-    def result(self, state: FleetState, controller: PreventJack, extra: dict[str, Any] | None = None) -> RunResult:
-        """The run's summary (the `pj twin --json` contract), trace and events."""
+    def result(self, state: FleetState, controller, extra: dict[str, Any] | None = None) -> RunResult:
+        """The run's summary (the `pj twin --json` contract), trace and events (controller: any of
+        `pj_core.protocol`; without `initial_path_lengths` the path deviation is None)."""
+        self.final_state = state
         wall = time.perf_counter() - self.started
         n = len(self.arrived)
         if self.record_trace:
             nan = np.full(n, np.nan)
             self.log.record(state, nan, nan, self.stage, self.arrived, nan, np.zeros(n, dtype=bool))
         scenario, dt, step = self.scenario, self.params.dt, self.steps
-        planned = np.array([sum(lengths.values()) for lengths in controller.initial_path_lengths])
+        initial = getattr(controller, "initial_path_lengths", None) or [{} for _ in range(n)]
+        planned = np.array([sum(lengths.values()) if lengths else np.nan for lengths in initial])
         avg_speed = metrics.average_speed(self.distance, self.driving_time)
         deviation = metrics.path_deviation(self.distance, planned)
         complete = self.reached >= self.goals.shape[1]
@@ -261,7 +268,7 @@ class RunMonitor:
         }
         trace = self.log.frame(self.world, state.n_segments, dt) if self.record_trace else {}
         context = None
-        if self.context_steps:
+        if self.context_steps and hasattr(controller, "grid"):
             grid = controller.grid
             context = {"hav": self.context_hav, "steps": np.array(self.context_steps), "speeds": grid.speeds,
                        "steerings": grid.steerings, "filtered": np.array(self.context_filtered),

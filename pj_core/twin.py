@@ -9,8 +9,8 @@ the physics scene uses.
 from __future__ import annotations
 
 from pj_core import kinematics
-from pj_core.controller import PreventJack
 from pj_core.params import ControllerParams
+from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 
@@ -18,14 +18,17 @@ from pj_core.scenario import Scenario
 class Twin:
     """Runs one scenario in the kinematic twin.
 
-    scenario: HAVs, starts, goals, world; params: controller parameters; run: judging and the step cap.
+    scenario: HAVs, starts, goals, world; params: controller parameters; run: judging and the step cap;
+    controller: None = PreventJack with `params`, or any controller of `pj_core.protocol` (a `ControllerSpec`).
     """
 
-    def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None):
+    def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
+                 controller: ControllerSpec | Controller | None = None):
         self.scenario = scenario
         self.params = params or ControllerParams()
         self.run_params = run or RunParams()
-        self.controller = PreventJack([h.geometry for h in scenario.havs], self.params, scenario.world)
+        self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
+                                                                  scenario.world, self.params))
 
     def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:
         """Simulate until success, deadlock or the step cap.
@@ -34,11 +37,16 @@ class Twin:
         context_hav keeps that HAV's merged context maps (C_F and B) for every step.
         """
         monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
-        state = FleetState(self.scenario)
         self.controller.reset()
+        return drive(self.steps(monitor, on_step), self.controller, self.params.grid, monitor.wants_maps)
+
+    def steps(self, monitor: RunMonitor, on_step=None):
+        """The run as a generator: yields the observation of each control step, receives the decision taken from
+        it (`pj_core.protocol.drive`, the environments in pj_envs) and returns the RunResult."""
+        state = FleetState(self.scenario)
         dt = self.params.dt
         for step in range(self.run_params.max_steps):
-            decision = self.controller.decide(monitor.observe(state), with_maps=monitor.wants_maps)
+            decision = yield monitor.observe(state)
             if on_step is not None:
                 on_step(step, decision)
             monitor.record(step, state, decision, self.controller)

@@ -36,8 +36,8 @@ import mujoco
 import numpy as np
 
 from pj_core.actuation import CommandShaper
-from pj_core.controller import PreventJack
 from pj_core.params import ControllerParams, JackknifeParams
+from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_core.vehicle import wrap_angle
@@ -136,11 +136,13 @@ class PhysicsScene:
     scenario: HAVs with `preset` names of physical vehicles (plane world); params: the controller's
     parameters (the same as the twin's); run: judging and the step cap; physics: timestep and limits.
     A controller beyond the vehicles' limits is refused before anything is built (`check_consistency`);
-    `exemptions` holds the reasons of the exemptions that let it pass.
+    `exemptions` holds the reasons of the exemptions that let it pass. controller: None = PreventJack with
+    `params`, or any controller of `pj_core.protocol` (a `ControllerSpec`), given each vehicle's limits too.
     """
 
     def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
-                 physics: PhysicsParams | None = None, specs: Sequence[VehicleSpec] | None = None):
+                 physics: PhysicsParams | None = None, specs: Sequence[VehicleSpec] | None = None,
+                 controller: ControllerSpec | Controller | None = None):
         if scenario.world.is_torus:
             raise ValueError(f"scenario {scenario.name!r}: the physics scene needs a plane world, not a torus")
         self.scenario = scenario
@@ -167,8 +169,9 @@ class PhysicsScene:
         self.brake_span = np.array([spec.brakes.full_pedal_excess if spec.brakes else 1.0 for spec in self.specs])
         # The physical controller assumes each vehicle's own braking and steering (pj_mujoco.vehicle_limits).
         presets = [hav.preset or DEFAULT_PRESET for hav in scenario.havs]
-        self.controller = PreventJack([hav.geometry for hav in scenario.havs], self.params, scenario.world,
-                                      fleet_limits(presets, self.params, self.physics))
+        self.controller = build_controller(controller, context_of(
+            [hav.geometry for hav in scenario.havs], scenario.world, self.params,
+            fleet_limits(presets, self.params, self.physics)))
 
     def _shaper(self) -> CommandShaper:
         """The fleet's command shaper; PhysicsParams' acceleration, deceleration and steering rate override the
@@ -203,20 +206,25 @@ class PhysicsScene:
 
     def run(self, record_trace: bool = True, context_hav: int | None = None, on_step=None) -> RunResult:
         """Simulate until success, deadlock or the step cap; raises PhysicsDiverged if the model blows up."""
+        monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
+        self.controller.reset()
+        return drive(self.steps(monitor, on_step), self.controller, self.params.grid, monitor.wants_maps)
+
+    def steps(self, monitor: RunMonitor, on_step=None):
+        """The run as a generator (as `pj_core.twin.Twin.steps`): yields each control step's observation, receives
+        the decision, returns the RunResult; raises PhysicsDiverged if the model blows up."""
         model, data = self.model, self.data
         mujoco.mj_resetData(model, data)
         mujoco.mj_forward(model, data)
-        monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
         truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
         self._sense(truth)
         self._sense(sensed)
         shaper = self._shaper()
-        self.controller.reset()
         timestep, physics_steps = self.physics.timestep, 0
         self.timing = {"physics_s": 0.0, "controller_s": 0.0}
         for step in range(self.run_params.max_steps):
             started = time.perf_counter()
-            decision = self.controller.decide(monitor.observe(sensed), with_maps=monitor.wants_maps)
+            decision = yield monitor.observe(sensed)
             self.timing["controller_s"] += time.perf_counter() - started
             if on_step is not None:
                 on_step(step, decision)
