@@ -8,6 +8,7 @@ from dataclasses import replace
 
 from pj_core.actuated_twin import ActuatedTwin
 from pj_core.params import ControllerParams
+from pj_core.protocol import Controller, ControllerSpec
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
 from pj_mujoco.identify import actuator_model
@@ -17,10 +18,11 @@ from pj_mujoco.vehicle_spec import DEFAULT_PRESET
 
 
 def actuated_twin(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
-                  physics: PhysicsParams | None = None, default: str = DEFAULT_PRESET) -> ActuatedTwin:
+                  physics: PhysicsParams | None = None, default: str = DEFAULT_PRESET,
+                  controller: ControllerSpec | Controller | None = None) -> ActuatedTwin:
     """The actuated twin of a physics scene: each HAV's identified actuators (its `preset`, else `default`),
     PhysicsParams' acceleration, deceleration and steering-rate overrides as the scene applies them, its timestep and
-    sampling rate."""
+    sampling rate; controller: None = PreventJack, or any controller of `pj_core.protocol`."""
     physics = physics or PhysicsParams()
     overrides = {name: getattr(physics, name) for name in ("acceleration", "deceleration", "steering_rate")
                  if getattr(physics, name)}
@@ -28,4 +30,4 @@ def actuated_twin(scenario: Scenario, params: ControllerParams | None = None, ru
     params = params or ControllerParams()
     limits = fleet_limits([hav.preset or default for hav in scenario.havs], params, physics)
     return ActuatedTwin(scenario, params, run, actuators=models, substep=physics.timestep,
-                        sample_rate=physics.sample_rate, limits=limits)
+                        sample_rate=physics.sample_rate, limits=limits, controller=controller)

@@ -44,6 +44,7 @@ import pandas as pd
 
 from pj_core import divergence
 from pj_core.params import ControllerParams
+from pj_core.protocol import ControllerSpec
 from pj_core.run import RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_core.twin import Twin
@@ -282,13 +283,16 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
-            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None) -> Comparison:
+            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
+            controller: ControllerSpec | None = None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
     compared up to where it stopped; `errors["physics"]` says why and its outcome is "error".
     on_step(simulator, k, decision): called after every control step's decision; progress(simulator): a
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
+    controller: None = PreventJack with `params`, or a controller by import path (`pj_core.protocol`), the same
+    in every simulator.
     """
     unknown = [s for s in simulators if s not in SIMULATORS]
     if unknown or len(set(simulators)) < 2:
@@ -310,17 +314,19 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
                     _tick(k, decision)
 
             if name == "twin":
-                runs[name] = Twin(scenario, params, run).run(context_hav=context_hav, on_step=step)
+                runs[name] = Twin(scenario, params, run, controller=controller).run(context_hav=context_hav,
+                                                                                    on_step=step)
             elif name == "actuated":
-                runs[name] = actuated_twin(scenario, params, run, physics).run(context_hav=context_hav, on_step=step)
+                runs[name] = actuated_twin(scenario, params, run, physics, controller=controller).run(
+                    context_hav=context_hav, on_step=step)
             else:
                 try:
-                    runs[name] = PhysicsScene(scenario, params, run, physics).run(context_hav=context_hav,
-                                                                                   on_step=step)
+                    runs[name] = PhysicsScene(scenario, params, run, physics, controller=controller).run(
+                        context_hav=context_hav, on_step=step)
                 except PhysicsDiverged as diverged:
                     runs[name], errors[name] = diverged.partial, str(diverged)
     outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}
     per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes)
     settings = {"acceleration": physics.acceleration, "steering_rate": physics.steering_rate,
-                "timestep": physics.timestep}
+                "timestep": physics.timestep, "controller": "PreventJack" if controller is None else controller.path}
     return Comparison(scenario, runs, per_pair, per_hav, series, errors, settings)

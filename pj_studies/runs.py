@@ -51,7 +51,9 @@ def make_run_id(study: str, cell: str, seed: int) -> str:
 class RunTask:
     """One run: which scenario, which controller parameters, which cap.
 
-    params is a `ControllerParams.to_dict()` mapping (plain data, cheap to pickle to a cluster).
+    params is a `ControllerParams.to_dict()` mapping (plain data, cheap to pickle to a cluster); controller a
+    `pj_core.protocol.ControllerSpec.to_dict()` ({"path": "package.module:Class", "params": {...}}), None =
+    PreventJack with `params`.
     """
 
     study: str
@@ -65,6 +67,7 @@ class RunTask:
     n_goals: int = 2
     parameter: str | None = None
     value: float | None = None
+    controller: dict[str, Any] | None = field(default=None, hash=False, compare=False)
 
     @property
     def run_id(self) -> str:
@@ -83,6 +86,7 @@ def _identity(task: RunTask) -> dict[str, Any]:
 def execute_task(task: RunTask) -> dict[str, Any]:
     """Run `task` in the kinematic twin and return its row; an exception becomes an "error" row."""
     from pj_core.params import ControllerParams
+    from pj_core.protocol import ControllerSpec
     from pj_core.run import RunParams
     from pj_core.scenario_random import random_scenario
     from pj_core.twin import Twin
@@ -92,7 +96,9 @@ def execute_task(task: RunTask) -> dict[str, Any]:
         scenario = random_scenario(task.n_havs, task.density, world=task.world, seed=task.seed,
                                    n_goals=task.n_goals)
         params = ControllerParams.from_dict(task.params)
-        result = Twin(scenario, params, RunParams(max_steps=task.max_steps)).run(record_trace=False)
+        controller = None if task.controller is None else ControllerSpec.from_dict(task.controller)
+        result = Twin(scenario, params, RunParams(max_steps=task.max_steps), controller=controller).run(
+            record_trace=False)
     except Exception as error:  # a failing run is data, not a reason to stop the study
         return error_row(task, error, time.perf_counter() - started)
     return summary_row(task, result.summary)

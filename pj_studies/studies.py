@@ -131,6 +131,8 @@ class GridDesign:
     world: str = "torus"
     seed_base: int = 0
     n_goals: int = 2
+    controller: dict[str, Any] | None = None
+    """A controller by import path (`pj_core.protocol.ControllerSpec.to_dict()`), None = PreventJack with `params`."""
 
     def __post_init__(self) -> None:
         check_sizes(self.sizes)
@@ -139,10 +141,13 @@ class GridDesign:
         _check_memory(max(self.sizes), self.params, self.max_steps)
 
     def identity(self) -> dict[str, Any]:
-        """What makes two invocations the same study (everything but `runs`)."""
+        """What makes two invocations the same study (everything but `runs`; no controller key for PreventJack,
+        as in the folders written before there was a choice)."""
         data = dataclasses.asdict(self)
         data.pop("runs")
         data.pop("study")
+        if data["controller"] is None:
+            data.pop("controller")
         return data
 
     def cells(self) -> list[tuple[int, float]]:
@@ -150,7 +155,7 @@ class GridDesign:
 
     def tasks(self) -> list[RunTask]:
         return [RunTask(self.study, grid_cell(n, d), n, d, self.seed_base + k, self.max_steps, self.params,
-                        world=self.world, n_goals=self.n_goals)
+                        world=self.world, n_goals=self.n_goals, controller=self.controller)
                 for n, d in self.cells() for k in range(self.runs)]
 
 

@@ -55,3 +55,23 @@ def check_range(value, option: str, low: float, high: float, unit: str = "") -> 
     if not ok:
         raise ValueError(f"{option} must be a finite number in [{low:g}, {high:g}]{' ' + unit if unit else ''}; "
                          f"got {value!r}")
+
+
+def add_controller_arguments(parser) -> None:
+    """--controller and --controller-params (`pj compare`, `pj sweep`, `pj twin`, `pj study`)."""
+    parser.add_argument("--controller", default=None, metavar="MODULE:CLASS",
+                        help="a controller by import path, e.g. pj_core.reference:PathFollowing (default: "
+                             "PreventJack with --params; the protocol: pj_core/protocol.py)")
+    parser.add_argument("--controller-params", default=None, metavar="FILE.json",
+                        help="keyword arguments for --controller's class, a JSON object")
+
+
+def controller_spec(args):
+    """The --controller named, imported and its --controller-params checked (one-line ValueError), or None."""
+    if args.controller is None:
+        if args.controller_params is not None:
+            raise ValueError("--controller-params needs --controller")
+        return None
+    from pj_core.protocol import load_controller
+
+    return load_controller(args.controller, args.controller_params)

@@ -15,7 +15,7 @@ import argparse
 import dataclasses
 import math
 
-from pj_app.commands import default
+from pj_app.commands import add_controller_arguments, controller_spec, default
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
 SIMULATORS = ("twin", "actuated", "physics")
@@ -37,6 +37,7 @@ def add_physics_arguments(parser) -> None:
                         help="MuJoCo timestep [s] (default %(default)s)")
     parser.add_argument("--simulators", default=",".join(DEFAULT_SIMULATORS),
                         help=f"comma-separated, at least two of {','.join(SIMULATORS)} (default %(default)s)")
+    add_controller_arguments(parser)
     parser.add_argument("--out", required=True, help="output folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
 
@@ -62,6 +63,7 @@ def run_command(args) -> int:
     from pj_core.params import load_preset
     from pj_mujoco import compare
 
+    controller = controller_spec(args)
     simulators = parse_simulators(args.simulators)
     scenario = scenarios.load(args.scenario)
     out = Path(args.out)
@@ -72,7 +74,8 @@ def run_command(args) -> int:
     physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate)
     run = dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
     result = compare.compare(scenario, load_preset(args.params), run, physics, context_hav=args.context_hav,
-                             simulators=simulators, progress=None if args.no_progress else progress_bars(run.max_steps))
+                             simulators=simulators, progress=None if args.no_progress else progress_bars(run.max_steps),
+                             controller=controller)
     paths = write_comparison(result, out, recording=not args.no_recording)
     print(format_comparison(result))
     for name, path in paths.items():
@@ -126,7 +129,7 @@ PAIR_COLUMNS = ["hav", "name", "pair", "split_step", "mean_error_before_split_m"
 
 
 def format_comparison(result) -> str:
-    lines = [f"scenario  {result.scenario.name}"]
+    lines = [f"scenario  {result.scenario.name}, controller {result.settings.get('controller', 'PreventJack')}"]
     for sim, run in result.runs.items():
         summary = run.summary
         speed = f", {summary['real_time_factor']:.1f}x real time" if "real_time_factor" in summary else ""

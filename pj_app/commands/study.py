@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from pj_app.commands import csv, default
+from pj_app.commands import add_controller_arguments, controller_spec, csv, default
 from pj_studies.studies import AVOID_JACK, DEFAULT_PARAMETERS, SWARM, ParamsDesign
 
 
@@ -43,6 +43,7 @@ def register(subparsers) -> None:
                      help="controller preset name or JSON file (default baseline; the paper uses its tuned "
                           "set for swarm and avoid-jack: --params tuned after `pj study params`)")
     run.add_argument("--world", choices=("torus", "plane"), default="torus", help="world (default torus)")
+    add_controller_arguments(run)
 
     studies = parser.add_subparsers(dest="study", required=True, metavar="STUDY")
     swarm = studies.add_parser("swarm", parents=[common], help="paper 5.5: N_H x rho grid (15,000 runs)",
@@ -86,9 +87,12 @@ def build_design(args):
     from pj_core.params import load_preset
     from pj_studies import studies
 
+    controller = controller_spec(args)
     params = load_preset(args.params)
     common = {"params": params.to_dict(), "params_name": str(args.params), "world": args.world,
-              "seed_base": args.seed_base}
+              "seed_base": args.seed_base, "controller": None if controller is None else controller.to_dict()}
+    if args.study == "params" and controller is not None:
+        raise ValueError("--controller: the params study tunes PreventJack's parameters; it runs no other controller")
     if args.study == "swarm":
         sizes = studies.parse_list(args.sizes, int, "--sizes")
         densities = studies.parse_list(args.densities, float, "--densities")

@@ -50,12 +50,14 @@ def run_command(args) -> int:
     from tqdm import tqdm
 
     from pj_app import scenarios
+    from pj_app.commands import controller_spec
     from pj_app.commands.compare import check_writable, parse_simulators
     from pj_core.params import load_preset
     from pj_core.twin import Twin
     from pj_mujoco import compare
     from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
+    controller = controller_spec(args)
     simulators = parse_simulators(args.simulators)
     accelerations = _values(args.accel, "--accel")
     rates = [None] if args.steer_rate is None else [math.radians(v) for v in _values(args.steer_rate, "--steer-rate")]
@@ -63,13 +65,13 @@ def run_command(args) -> int:
     out = Path(args.out)
     check_writable(out)
     params, run_params = load_preset(args.params), dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
-    twin = Twin(scenario, params, run_params).run() if "twin" in simulators else None
+    twin = Twin(scenario, params, run_params, controller=controller).run() if "twin" in simulators else None
     rows = []
     settings = [(a, r) for r in rates for a in accelerations]
     for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=args.no_progress):
         physics = PhysicsParams(timestep=args.timestep, acceleration=acceleration, steering_rate=rate)
         result = compare.compare(scenario, params, run_params, physics, context_hav=None, twin=twin,
-                                 simulators=simulators)
+                                 simulators=simulators, controller=controller)
         row = result.run_summary()
         row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
         row["physics_error"] = result.physics_error

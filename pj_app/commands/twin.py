@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from pj_app.commands import check_output_file, default
+from pj_app.commands import add_controller_arguments, check_output_file, controller_spec, default
 from pj_core.run import RunParams
 
 
@@ -28,6 +28,7 @@ def register(subparsers) -> None:
     run.add_argument("--max-steps", type=int, default=default(RunParams, "max_steps"),
                      help="step cap, livelock beyond (default %(default)s)")
     run.add_argument("--params", default="baseline", help="controller preset name or JSON file (default baseline)")
+    add_controller_arguments(run)
     run.add_argument("--arrival-distance", type=float, default=default(RunParams, "arrival_distance"),
                      help="arrival tolerance [m] (default %(default)s)")
     heading = round(math.degrees(default(RunParams, "arrival_heading")), 9)
@@ -57,6 +58,7 @@ def run_command(args) -> int:
     from pj_core.params import load_preset
     from pj_core.twin import Twin
 
+    controller = controller_spec(args)
     check_output_file(args.trace, "--trace")
     check_output_file(args.rrd, "--rrd")
     scenario = load_scenario_arg(args)
@@ -65,7 +67,7 @@ def run_command(args) -> int:
                     arrival_heading=math.radians(args.arrival_heading))
     if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
-    result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None)
+    result = Twin(scenario, params, run, controller=controller).run(context_hav=args.context_hav if args.rrd else None)
     if args.trace:
         import pandas as pd
 
