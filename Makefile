@@ -10,7 +10,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
-	$(VENV)/bin/pip install -q -e '.[dev,notebooks,dask]'
+	$(VENV)/bin/pip install -q -e '.[dev,notebooks,dask,envs]'
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -72,7 +72,7 @@ class ActuatedTwin:
     def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None, *,
                  actuators: ActuatorModel | Sequence[ActuatorModel], substep: float, sample_rate: float,
                  limits: Sequence[VehicleLimits] | None = None,
-                 controller: ControllerSpec | Controller | None = None):
+                 controller: ControllerSpec | type | Controller | None = None):
         require_positive("ActuatedTwin", substep=substep, sample_rate=sample_rate)
         self.scenario = scenario
         self.params = params or ControllerParams()

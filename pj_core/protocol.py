@@ -215,16 +215,25 @@ def load_controller(path: str, params_file: str | None = None) -> ControllerSpec
     return spec
 
 
-def build_controller(controller: ControllerSpec | Controller | None, context: ControlContext) -> Controller:
+def build_controller(controller: ControllerSpec | type | Controller | None, context: ControlContext) -> Controller:
     """The controller a simulator runs: PreventJack with the context's parameters and limits (None, the default),
-    a `ControllerSpec` built for the context, or a controller object as it is."""
+    a `ControllerSpec` or a class built for the context (`Class(context)`), or a controller object as it is."""
     if controller is None:
         return PreventJack(context.geometries, context.params, context.world, context.limits)
     if isinstance(controller, ControllerSpec):
         return controller.build(context)
+    if inspect.isclass(controller):
+        path = f"{controller.__module__}:{controller.__qualname__}"
+        if not (callable(getattr(controller, "decide", None)) and callable(getattr(controller, "reset", None))):
+            raise ControllerError(f"controller {path!r} is not a class with decide(observation) and reset()")
+        try:
+            return controller(context)
+        except Exception as error:
+            first = (str(error).strip().splitlines() or [""])[0]
+            raise ControllerError(f"controller {path!r} failed to build: {type(error).__name__}: {first}") from None
     if not isinstance(controller, Controller):
-        raise ControllerError(f"controller must be a ControllerSpec or an object with decide() and reset(); "
-                              f"got {type(controller).__name__}")
+        raise ControllerError(f"controller must be a ControllerSpec, a class or an object with decide() and "
+                              f"reset(); got {type(controller).__name__}")
     return controller
 
 

@@ -23,7 +23,7 @@ class Twin:
     """
 
     def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
-                 controller: ControllerSpec | Controller | None = None):
+                 controller: ControllerSpec | type | Controller | None = None):
         self.scenario = scenario
         self.params = params or ControllerParams()
         self.run_params = run or RunParams()

@@ -19,7 +19,7 @@ from pj_mujoco.vehicle_spec import DEFAULT_PRESET
 
 def actuated_twin(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
                   physics: PhysicsParams | None = None, default: str = DEFAULT_PRESET,
-                  controller: ControllerSpec | Controller | None = None) -> ActuatedTwin:
+                  controller: ControllerSpec | type | Controller | None = None) -> ActuatedTwin:
     """The actuated twin of a physics scene: each HAV's identified actuators (its `preset`, else `default`),
     PhysicsParams' acceleration, deceleration and steering-rate overrides as the scene applies them, its timestep and
     sampling rate; controller: None = PreventJack, or any controller of `pj_core.protocol`."""

@@ -142,7 +142,7 @@ class PhysicsScene:
 
     def __init__(self, scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
                  physics: PhysicsParams | None = None, specs: Sequence[VehicleSpec] | None = None,
-                 controller: ControllerSpec | Controller | None = None):
+                 controller: ControllerSpec | type | Controller | None = None):
         if scenario.world.is_torus:
             raise ValueError(f"scenario {scenario.name!r}: the physics scene needs a plane world, not a torus")
         self.scenario = scenario

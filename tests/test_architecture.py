@@ -2,7 +2,8 @@
 
     pj_core     numpy / scipy only; no other pj package
     pj_mujoco   pj_core and MuJoCo; never pj_studies or the application
-    pj_studies  pj_core (pj_mujoco where a study runs physics); never the application
+    pj_studies  pj_core (pj_mujoco where a study runs physics); never pj_envs or the application
+    pj_envs     pj_core, pj_mujoco, gymnasium, pettingzoo; never pj_studies or the application
     pj_app      everything
 
 Every import counts, also the ones inside functions: a circle broken by a late import is still a circle.
@@ -16,16 +17,24 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-PACKAGES = ("pj_core", "pj_mujoco", "pj_studies", "pj_app")
+PACKAGES = ("pj_core", "pj_mujoco", "pj_studies", "pj_envs", "pj_app")
+
+ENVIRONMENTS = {"gymnasium", "pettingzoo"}
+"""The optional `envs` extra: only pj_envs (and the application) may import it."""
 
 FORBIDDEN = {
     "pj_core": {"mujoco", "rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib", "pj_mujoco", "pj_studies",
-                "pj_app"},
-    "pj_mujoco": {"rerun", "pj_studies", "pj_app"},
-    "pj_studies": {"rerun", "pj_app"},
+                "pj_envs", "pj_app"} | ENVIRONMENTS,
+    "pj_mujoco": {"rerun", "pj_studies", "pj_envs", "pj_app"} | ENVIRONMENTS,
+    "pj_studies": {"rerun", "pj_envs", "pj_app"} | ENVIRONMENTS,
+    "pj_envs": {"rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib", "pj_studies", "pj_app"},
     "pj_app": set(),
 }
 """What each layer must never import (top-level package names)."""
+
+INIT_IMPORTS = {"pj_envs": {"gymnasium"}}
+"""What a package __init__ may import: nothing, except pj_envs, which imports gymnasium to register
+pj/BaggageTrain-v0 (an entry point given as a string, so no module of the project loads with it)."""
 
 
 def module_name(path: Path) -> str:
@@ -57,6 +66,12 @@ def test_a_layer_imports_nothing_above_it(package):
             if name.split(".")[0] in FORBIDDEN[package]:
                 bad.append(f"{path.relative_to(REPO)} imports {name}")
     assert not bad, "\n".join(bad)
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_a_package_init_imports_nothing_but_the_environments_registration(package):
+    imports = {name.split(".")[0] for name in imports_of(REPO / package / "__init__.py")} - {"__future__"}
+    assert imports <= INIT_IMPORTS.get(package, set()), f"{package}/__init__.py imports {sorted(imports)}"
 
 
 def test_no_modules_of_the_project_import_each_other_in_a_circle():
