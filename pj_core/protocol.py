@@ -31,6 +31,8 @@ Diagnostics a `Command` may carry, read by the run judge and the comparison meas
                                 such a run never ends in deadlock, only in success or at the step cap)
     goal_steering   (H,) [rad]  the steering the controller's goal tracking wants (trace column phi_goal; NaN)
     evading         (H,) bool   an evasive decision (trace column evading; the comparison's split step; False)
+    replanned       (H,) bool   a new path was planned this step (the judge's replan events and the recording's
+                                planned paths, with `followers`; False)
     diagnostics     name -> anything else; passed on to `on_step` callbacks and the environments' info
 
 Optional attributes the judge reads when a controller has them: `followers` (per HAV the object with the
@@ -101,7 +103,7 @@ class Command:
 
     speed          (H,) v0 [m/s]
     steering       (H,) φ [rad], > 0 turns left
-    moving_blocked, goal_steering, evading  optional diagnostics read by the judge (None = the default)
+    moving_blocked, goal_steering, evading, replanned  optional diagnostics read by the judge (None = default)
     diagnostics    anything else, passed on to `on_step` callbacks
     """
 
@@ -110,6 +112,7 @@ class Command:
     moving_blocked: Any = None
     goal_steering: Any = None
     evading: Any = None
+    replanned: Any = None
     diagnostics: Mapping[str, Any] = field(default_factory=dict)
 
 
@@ -299,11 +302,11 @@ def checked_decision(controller, observation: Observation, step: int, limits: Gr
     outside = np.flatnonzero((speed < -LIMIT_TOLERANCE) | (speed > limits.v_max + LIMIT_TOLERANCE))
     if len(outside):
         raise ControllerError(f"controller {controller_name(controller)} at step {step}: speed[{outside[0]}] = "
-                              f"{speed[outside[0]]!r} m/s is outside [0, {limits.v_max:g}] m/s")
+                              f"{float(speed[outside[0]])!r} m/s is outside [0, {limits.v_max:g}] m/s")
     outside = np.flatnonzero(np.abs(steering) > limits.phi_max + LIMIT_TOLERANCE)
     if len(outside):
         raise ControllerError(f"controller {controller_name(controller)} at step {step}: steering[{outside[0]}] = "
-                              f"{steering[outside[0]]!r} rad is outside ±{limits.phi_max:g} rad")
+                              f"{float(steering[outside[0]])!r} rad is outside ±{limits.phi_max:g} rad")
     if isinstance(decision, Decision):
         return decision  # PreventJack's: it already stands the HAVs that are not active
     active = observation.active
@@ -316,7 +319,8 @@ def checked_decision(controller, observation: Observation, step: int, limits: Gr
     return CommandDecision(
         speed=np.where(active, speed, 0.0), steering=np.where(active, steering, 0.0),
         blocked=np.zeros((n, 0, 0), dtype=bool), moving_blocked=moving_blocked & active,
-        replanned=np.zeros(n, dtype=bool), rechecked_failed=np.zeros(n, dtype=bool),
+        replanned=_checked_flags(controller, step, "replanned", decision.replanned, n, False) & active,
+        rechecked_failed=np.zeros(n, dtype=bool),
         cross_track_error=np.full(n, np.nan), heading_error=np.full(n, np.nan), goal_steering=goal_steering,
         evading=_checked_flags(controller, step, "evading", decision.evading, n, False),
         diagnostics=dict(getattr(decision, "diagnostics", None) or {}),

@@ -56,15 +56,18 @@ class PathFollowing:
     def decide(self, observation: Observation) -> Command:
         n = len(self.context.geometries)
         speed, steering = np.zeros(n), np.zeros(n)
+        replanned = np.zeros(n, dtype=bool)
         for i in np.flatnonzero(observation.active):
             heading = float(observation.headings[i, 0])
             if self.followers[i] is None or self.planned_goal[i] != observation.goal_index[i]:
                 self._plan(i, observation)
+                replanned[i] = True
             follower = self.followers[i]
             result = follower.update(follower.localize(self.context.world, observation.rear_axle[i]), heading)
             if result.needs_replan or result.arc_length > follower.path.length:
                 self._plan(i, observation)
+                replanned[i] = True
                 follower = self.followers[i]
                 result = follower.update(follower.localize(self.context.world, observation.rear_axle[i]), heading)
             speed[i], steering[i] = self.speed, result.steering
-        return Command(speed=speed, steering=steering, goal_steering=steering.copy())
+        return Command(speed=speed, steering=steering, goal_steering=steering.copy(), replanned=replanned)
