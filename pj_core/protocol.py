@@ -309,21 +309,29 @@ def checked_decision(controller, observation: Observation, step: int, limits: Gr
                               f"{float(steering[outside[0]])!r} rad is outside ±{limits.phi_max:g} rad")
     if isinstance(decision, Decision):
         return decision  # PreventJack's: it already stands the HAVs that are not active
-    active = observation.active
-    moving_blocked = _checked_flags(controller, step, "moving_blocked", decision.moving_blocked, n, False)
-    goal_steering = (np.full(n, np.nan) if decision.goal_steering is None
-                     else np.asarray(decision.goal_steering, dtype=float))
+    return command_decision(decision, observation.active, controller, step)
+
+
+def command_decision(command: Command, active: np.ndarray, controller=None, step: int = 0) -> CommandDecision:
+    """A checked `Command` as the judge's Decision: (0, 0) for the HAVs that are not active, the judge's defaults
+    for the diagnostics it leaves out (a diagnostic of the wrong shape: ControllerError naming `controller`)."""
+    n = len(active)
+    speed = np.asarray(command.speed, dtype=float)
+    steering = np.asarray(command.steering, dtype=float)
+    moving_blocked = _checked_flags(controller, step, "moving_blocked", command.moving_blocked, n, False)
+    goal_steering = (np.full(n, np.nan) if command.goal_steering is None
+                     else np.asarray(command.goal_steering, dtype=float))
     if goal_steering.shape != (n,):
         raise ControllerError(f"controller {controller_name(controller)} at step {step}: goal_steering has shape "
                               f"{goal_steering.shape}, expected ({n},)")
     return CommandDecision(
         speed=np.where(active, speed, 0.0), steering=np.where(active, steering, 0.0),
         blocked=np.zeros((n, 0, 0), dtype=bool), moving_blocked=moving_blocked & active,
-        replanned=_checked_flags(controller, step, "replanned", decision.replanned, n, False) & active,
+        replanned=_checked_flags(controller, step, "replanned", command.replanned, n, False) & active,
         rechecked_failed=np.zeros(n, dtype=bool),
         cross_track_error=np.full(n, np.nan), heading_error=np.full(n, np.nan), goal_steering=goal_steering,
-        evading=_checked_flags(controller, step, "evading", decision.evading, n, False),
-        diagnostics=dict(getattr(decision, "diagnostics", None) or {}),
+        evading=_checked_flags(controller, step, "evading", command.evading, n, False),
+        diagnostics=dict(getattr(command, "diagnostics", None) or {}),
     )
 
 

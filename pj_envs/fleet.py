@@ -31,7 +31,7 @@ from pj_core.run import RunParams
 from pj_envs.render import PhysicsView, TopView
 from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session
-from pj_envs.spaces import action_space, checked_action, hav_observation, observation_space
+from pj_envs.spaces import action_space, checked_actions, observation_space, observations
 from pj_envs.train import Episodes, ScenarioSource
 from pj_mujoco.params import PhysicsParams
 from pj_mujoco.vehicle_spec import DEFAULT_PRESET
@@ -83,10 +83,9 @@ class BaggageFleetEnv(ParallelEnv):
         return self.episodes.session
 
     def _observations(self) -> dict[str, dict[str, np.ndarray]]:
-        world = self.episodes.scenario.world
-        return {agent: hav_observation(self.session.observation, i, self.n_segments[i], world, self._commands[i],
-                                       self.radii)
-                for i, agent in enumerate(self.possible_agents) if agent in self.agents}
+        each = observations(self.session.observation, self.n_segments, self.episodes.scenario.world, self._commands,
+                            self.radii)
+        return {agent: each[i] for i, agent in enumerate(self.possible_agents) if agent in self.agents}
 
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
         if seed is not None or self.session is None:
@@ -105,11 +104,11 @@ class BaggageFleetEnv(ParallelEnv):
         missing = [agent for agent in self.agents if agent not in actions]
         if missing:
             raise ValueError(f"BaggageFleetEnv.step {self.session.steps_done}: no action for {missing}")
-        commands = np.zeros((len(self.possible_agents), 2))
-        for i, agent in enumerate(self.possible_agents):
-            if agent in self.agents:
-                commands[i] = checked_action(actions[agent], self.action_space(agent),
-                                             f"BaggageFleetEnv.step {self.session.steps_done} ({agent})")
+        live = [agent in self.agents for agent in self.possible_agents]
+        commands = checked_actions([actions[agent] if alive else (0.0, 0.0)
+                                    for agent, alive in zip(self.possible_agents, live, strict=True)],
+                                   self._action_spaces[self.possible_agents[0]],
+                                   f"BaggageFleetEnv.step {self.session.steps_done}", self.possible_agents)
         steps = self.session.step(commands[:, 0], commands[:, 1])
         self._commands = commands
         live = [(i, agent) for i, agent in enumerate(self.possible_agents) if agent in self.agents]

@@ -4,7 +4,7 @@ A `Session` starts a simulator's step generator (`Twin.steps`, `ActuatedTwin.ste
 hands it one command per control step (the agents' actions) and reads the run judge (`pj_core.run.RunMonitor`)
 after it: what each HAV observes, how far it came toward its goal, its arrivals and safety events, and how the
 run ended. Nothing here decides: the environments' actions are the commands, checked like any controller's
-(`pj_core.protocol.checked_decision`).
+(`pj_envs.spaces.checked_action`: the action space lies within the commands a controller may give).
 
 The run judge reads a commanded v = 0 as "every moving action blocked": a step in which nobody moves and
 every HAV that has not arrived commanded v = 0 ends the run as a deadlock (the agents have no block mask to
@@ -21,7 +21,7 @@ import numpy as np
 
 from pj_core.controller import Observation
 from pj_core.params import ControllerParams, load_preset
-from pj_core.protocol import Command, checked_decision
+from pj_core.protocol import Command, command_decision
 from pj_core.run import RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_mujoco.params import PhysicsParams
@@ -46,16 +46,6 @@ class EnvironmentAgent:
 
     def decide(self, observation: Observation) -> Command:
         raise RuntimeError("an environment's simulator is stepped with Session.step, not asked to decide")
-
-
-class _Action:
-    """One step's command, handed to `checked_decision` as a controller's would be."""
-
-    def __init__(self, command: Command):
-        self.command = command
-
-    def decide(self, observation: Observation) -> Command:
-        return self.command
 
 
 def make_simulator(simulator: str, scenario: Scenario, params: ControllerParams, run: RunParams,
@@ -92,7 +82,7 @@ def default_params() -> ControllerParams:
     return load_preset(DEFAULT_PARAMS)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class HAVStep:
     """What one control step did for one HAV (the reward's input, the environments' info).
 
@@ -167,9 +157,6 @@ class Session:
         self.observation = next(self._steps)
         self.world = sim.scenario.world
 
-    def _distances(self, observation: Observation, goals: np.ndarray) -> np.ndarray:
-        return self.world.distance(observation.rear_axle, goals[:, :2])
-
     def step(self, speed: np.ndarray, steering: np.ndarray) -> list[HAVStep]:
         """Execute one control step's commands (H,) each; returns what it did for each HAV."""
         if self.over:
@@ -177,8 +164,8 @@ class Session:
         before = self.observation
         goals = before.goals
         n_events = len(self.monitor.events)
-        command = Command(speed=speed, steering=steering, moving_blocked=np.asarray(speed) == 0)
-        decision = checked_decision(_Action(command), before, self.steps_done, self.simulator.params.grid)
+        # The environments checked and clipped the actions into the action space (within the grid's limits).
+        decision = command_decision(Command(speed=speed, steering=steering, moving_blocked=speed == 0), before.active)
         try:
             self.observation = self._steps.send(decision)
         except StopIteration as stop:
@@ -188,17 +175,21 @@ class Session:
         self.steps_done += 1
         new = self.monitor.events[n_events:]
         outcome = self.monitor.outcome if self.over else None
-        progress = self._distances(before, goals) - self._distances(self.observation, goals)
-        distance = self._distances(self.observation, self.observation.goals)
+        now = self.observation
+        to_goal = self.world.displacement(np.concatenate([before.rear_axle, now.rear_axle, now.rear_axle]),
+                                          np.concatenate([goals[:, :2], goals[:, :2], now.goals[:, :2]]))
+        distance_before, after, distance = np.hypot(to_goal[:, 0], to_goal[:, 1]).reshape(3, -1)
+        progress = distance_before - after
         n_goals = self.monitor.goals.shape[1]
+        progress, distance, reached = progress.tolist(), distance.tolist(), self.monitor.reached.tolist()
         steps = []
-        for i in range(len(speed)):
-            mine = [e for e in new if i in (e["hav"], e.get("other"))]
+        for i in range(len(progress)):
+            mine = [e for e in new if i in (e["hav"], e.get("other"))] if new else []
             steps.append(HAVStep(
-                progress_m=float(progress[i]), distance_m=float(distance[i]),
+                progress_m=progress[i], distance_m=distance[i],
                 arrivals=sum(e["event"].startswith("arrived at goal") for e in mine),
                 safety_events=tuple(e["event"] for e in mine if e["event"] in SAFETY_EVENTS),
-                reached=int(self.monitor.reached[i]), n_goals=n_goals, outcome=outcome))
+                reached=reached[i], n_goals=n_goals, outcome=outcome))
         return steps
 
     def close(self) -> None:

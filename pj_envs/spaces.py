@@ -16,13 +16,14 @@ Observation of HAV i, a Dict (what the controller protocol's `Observation` holds
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from gymnasium import spaces
 
 from pj_core.controller import Observation
-from pj_core.vehicle import articulation, wrap_angle
+from pj_core.vehicle import wrap_angle
 from pj_core.world import MAX_COORDINATE, World
 
 
@@ -46,22 +47,37 @@ def observation_space(n_trailers: int, v_max: float, phi_max: float, n_others: i
     return spaces.Dict(entries)
 
 
-def hav_observation(observation: Observation, i: int, n_segments: int, world: World, command: np.ndarray,
-                    radii: np.ndarray | None = None) -> dict[str, np.ndarray]:
-    """HAV i's entry of the fleet's `Observation` as the Dict above (radii given: with `others`)."""
-    headings = observation.headings[i, :n_segments]
-    goal = observation.goals[i]
-    obs = {
-        "rear_axle": world.wrap(observation.rear_axle[i]).astype(np.float64),
-        "headings": wrap_angle(headings).astype(np.float64),
-        "articulation": wrap_angle(articulation(headings)).astype(np.float64),
-        "goal": np.array([goal[0], goal[1], float(wrap_angle(goal[2]))]),
-        "command": np.asarray(command, dtype=np.float64).copy(),
-    }
+def observations(observation: Observation, n_segments, world: World, commands: np.ndarray,
+                 radii: np.ndarray | None = None) -> list[dict[str, np.ndarray]]:
+    """Every HAV's entry of the fleet's `Observation` as the Dict above, computed for the fleet at once (one
+    numpy call per quantity, then a view per HAV). n_segments: (H,) N_i + 1; commands: (H, 2) the last ones;
+    radii given: with `others`."""
+    rear_axle = world.wrap(observation.rear_axle)
+    n, width = observation.headings.shape
+    # Θ0..ΘN, δ1..δN and the goal heading wrapped in one call: columns [0, width), [width, 2 width − 1), last.
+    angles = wrap_angle(np.concatenate([observation.headings, np.diff(observation.headings, axis=1),
+                                        observation.goals[:, 2:]], axis=1))
+    headings, joints = angles[:, :width], angles[:, width:-1]
+    goals = np.concatenate([observation.goals[:, :2], angles[:, -1:]], axis=1)
+    commands = np.array(commands, dtype=np.float64)
     if radii is not None:
-        others = [h for h in range(len(radii)) if h != i]
-        obs["others"] = np.column_stack([world.wrap(observation.rear_axle[others]), radii[others]]).astype(np.float64)
-    return obs
+        fleet = np.column_stack([rear_axle, radii])
+        others = [fleet[_others(n)[i]] for i in range(n)]
+    out = []
+    for i in range(n):
+        k = n_segments[i]
+        obs = {"rear_axle": rear_axle[i], "headings": headings[i, :k], "articulation": joints[i, : k - 1],
+               "goal": goals[i], "command": commands[i]}
+        if radii is not None:
+            obs["others"] = others[i]
+        out.append(obs)
+    return out
+
+
+@functools.cache
+def _others(n: int) -> tuple[np.ndarray, ...]:
+    """For each of n HAVs the indices of the others."""
+    return tuple(np.flatnonzero(np.arange(n) != i) for i in range(n))
 
 
 def checked_action(action, space: spaces.Box, where: str) -> np.ndarray:
@@ -71,4 +87,20 @@ def checked_action(action, space: spaces.Box, where: str) -> np.ndarray:
         raise ValueError(f"{where}: an action is (v [m/s], φ [rad]), shape {space.shape}; got shape {value.shape}")
     if not np.isfinite(value).all():
         raise ValueError(f"{where}: the action must be finite; got {value.tolist()}")
+    return np.clip(value, space.low, space.high)
+
+
+def checked_actions(actions, space: spaces.Box, where: str, names) -> np.ndarray:
+    """The fleet's actions (one per name) as an (H, 2) array clipped to `space`, checked as `checked_action` does
+    (the error names the agent)."""
+    try:
+        value = np.array(actions, dtype=np.float64)
+    except ValueError:  # ragged: some action has another shape
+        value = None
+    if value is None or value.shape != (len(names), *space.shape):
+        for name, action in zip(names, actions, strict=True):
+            checked_action(action, space, f"{where} ({name})")
+    bad = np.flatnonzero(~np.isfinite(value).all(axis=1))
+    if len(bad):
+        raise ValueError(f"{where} ({names[bad[0]]}): the action must be finite; got {value[bad[0]].tolist()}")
     return np.clip(value, space.low, space.high)

@@ -41,7 +41,7 @@ from pj_core.scenario import Scenario
 from pj_envs.render import PhysicsView, TopView
 from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session, command_limits, default_params, make_simulator
-from pj_envs.spaces import action_space, checked_action, hav_observation, observation_space
+from pj_envs.spaces import action_space, checked_action, observation_space, observations
 from pj_mujoco.params import PhysicsParams
 
 ScenarioSource = Scenario | Callable[[np.random.Generator], Scenario]
@@ -134,8 +134,8 @@ class BaggageTrainEnv(gym.Env):
         return self.episodes.session
 
     def _observation(self) -> dict[str, np.ndarray]:
-        return hav_observation(self.session.observation, 0, self.n_segments, self.episodes.scenario.world,
-                               self._command)
+        return observations(self.session.observation, [self.n_segments], self.episodes.scenario.world,
+                            self._command[None, :])[0]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
