@@ -66,6 +66,8 @@ class Observation:
     goals       (H, 3)        goal pose (x, y, Θ) of each HAV's rear axle [m, rad]
     goal_index  (H,) int      which goal this is; a change makes the HAV plan a new path
     active      (H,) bool     HAVs that still drive; the others stand (arrived) and are only obstacles
+
+    It is what every controller receives each control step (the contract: `pj_core.protocol`).
     """
 
     rear_axle: np.ndarray
