@@ -28,6 +28,7 @@ havs.parquet (one row per HAV), and PNG figures (`pj_studies.figures`); avoid-ja
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -74,7 +75,9 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
                       + (" ..." if len(data.bad_parts) > 5 else ""))
     if data.runs.empty:
         return Report("\n".join(header + ["no finished runs yet"]), [], pd.DataFrame(), out)
-    header.append(f"controller params: {design.params_name}; cap {design.max_steps:,} steps; world {design.world}; "
+    controller = getattr(design, "controller", None)
+    header.append((f"controller {controller['path']} {json.dumps(controller['params'])}; " if controller else "")
+                  + f"controller params: {design.params_name}; cap {design.max_steps:,} steps; world {design.world}; "
                   f"seeds {design.seed_base}..{design.seed_base + design.runs - 1}")
     errors = data.runs[data.runs["outcome"] == "error"]
     if len(errors):
