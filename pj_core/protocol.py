@@ -33,7 +33,7 @@ Diagnostics a `Command` may carry, read by the run judge and the comparison meas
     evading         (H,) bool   an evasive decision (trace column evading; the comparison's split step; False)
     replanned       (H,) bool   a new path was planned this step (the judge's replan events and the recording's
                                 planned paths, with `followers`; False)
-    diagnostics     name -> anything else; passed on to `on_step` callbacks and the environments' info
+    diagnostics     name -> anything else; passed on to `on_step` callbacks (`CommandDecision.diagnostics`)
 
 Optional attributes the judge reads when a controller has them: `followers` (per HAV the object with the
 current path, `.samples` (M, ≥ 2) [m], for the recording's planned paths) and `initial_path_lengths` (per HAV
@@ -138,10 +138,6 @@ class ControllerSpec:
 
     path: str
     params: Mapping[str, Any] = field(default_factory=dict)
-
-    @property
-    def name(self) -> str:
-        return self.path
 
     def resolve(self) -> type:
         """The class the path names; ControllerError (one line) when it does not import or is not a controller."""
