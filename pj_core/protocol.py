@@ -167,6 +167,9 @@ class ControllerSpec:
             raise ControllerError(f"controller {self.path!r}: its parameters must be a JSON object with string keys;"
                                   f" got {type(self.params).__name__}")
         cls = self.resolve()
+        if cls is PreventJack:
+            raise ControllerError(f"controller {self.path!r}: PreventJack is the default; leave out --controller and "
+                                  "name its parameters with --params")
         try:
             inspect.signature(cls).bind(None, **self.params)
         except TypeError as error:

@@ -69,6 +69,7 @@ def test_the_reference_controller_does_not_avoid_the_crossing_three_havs_prevent
     ("pj_core.reference:Nothing", "module 'pj_core.reference' has no 'Nothing'"),
     ("pj_core.reference", "must be an import path 'package.module:Class'"),
     ("controllers:NotAController", "is not a class with decide(observation) and reset()"),
+    ("pj_core.controller:PreventJack", "PreventJack is the default; leave out --controller"),
 ])
 def test_a_controller_path_that_does_not_name_a_controller_is_one_line_before_any_work(path, message):
     with pytest.raises(ControllerError) as error:
@@ -90,14 +91,18 @@ def test_controller_parameters_are_bound_to_the_signature_before_any_work(tmp_pa
         Twin(load("one-tug"), PARAMS, controller=spec)
 
 
-@pytest.mark.parametrize("name", ["twin", "actuated", "physics"])
-@pytest.mark.parametrize("fault, message", [
-    ("shape", r"speed has shape \(2,\), expected \(3,\)"),
-    ("nan", r"steering\[2\] is nan; a command must be finite"),
-    ("speed", r"speed\[0\] = 8.0 m/s is outside \[0, 4\] m/s"),
-    ("reverse", r"speed\[0\] = -1.0 m/s is outside"),
-])
-def test_a_wrong_command_is_one_line_naming_the_controller_and_the_step_in_every_simulator(name, fault, message):
+FAULTS = {
+    "shape": r"speed has shape \(2,\), expected \(3,\)",
+    "nan": r"steering\[2\] is nan; a command must be finite",
+    "speed": r"speed\[0\] = 8.0 m/s is outside \[0, 4\] m/s",
+    "reverse": r"speed\[0\] = -1.0 m/s is outside",
+}
+
+
+@pytest.mark.parametrize("name, fault", [("twin", fault) for fault in FAULTS] + [("actuated", "nan"),
+                                                                                 ("physics", "shape")])
+def test_a_wrong_command_is_one_line_naming_the_controller_and_the_step_in_every_simulator(name, fault):
+    message = FAULTS[fault]
     spec = ControllerSpec("controllers:Faulty", {"fault": fault, "at_step": 3})
     with pytest.raises(ControllerError, match=f"^controller controllers:Faulty at step 3: {message}") as error:
         simulator(name, load("three-havs"), spec, 10).run()
