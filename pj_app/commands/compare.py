@@ -3,6 +3,7 @@
     pj compare --scenario three-havs --out out/three-havs
     pj compare --scenario my_scene.json --accel 2 --out out/mine
     pj compare --scenario ten-havs --simulators twin,physics --out out/ten
+    pj compare --scenario three-havs --controller pj_core.reference:PathFollowing --out out/reference
 
 Writes summary.parquet (per HAV and pair), havs.parquet, one trace per simulator ({sim}_trace.parquet),
 run.json and recording.rrd into --out, prints the outcomes and the per-pair table, and how to open the
