@@ -273,6 +273,9 @@ class PreventJack:
         #    a map: when no HAV has one that close, the rollout is skipped and the map is exact anyway.
         #    The physical controller rolls out every action as its braking escape instead (see `_physical`).
         physical = params.physical
+        # The physical controller's first step knows no velocities and assumes the others may be coming at
+        # full speed: what that blocks is a wait for the first estimate, not a deadlock.
+        first_wait = physical is not None and physical.closing_motion and self.previous_positions is None
         positions, radii, world = obs.rear_axle, self.radii, self.world
         gap = self._gaps(obs, index)  # (k, H) current separations g = ‖p_i − p_h‖ − d_{i,h}, inf to oneself
         if physical is None:
@@ -389,7 +392,8 @@ class PreventJack:
         self.last_steering = out_steering
         decision = Decision(
             speed=out_speed, steering=out_steering, blocked=out_blocked,
-            moving_blocked=out_blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active,
+            moving_blocked=out_blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active
+            & (not first_wait),
             replanned=replanned, rechecked_failed=out_failed,
             cross_track_error=cross_track, heading_error=heading_error, goal_steering=target,
             evading=out_evading,

@@ -182,12 +182,14 @@ def test_the_clearance_rule_blocks_contact_always_and_closeness_unless_the_actio
 
 def test_before_any_velocity_is_known_the_others_may_be_coming_at_full_speed():
     # Two HAVs standing face to face 5 m apart at the first step: each might be driving at the other, so
-    # neither starts toward it (in the twin, seed 83 of the avoid-jack study overlapped this way).
+    # neither starts toward it (in the twin, seed 83 of the avoid-jack study overlapped this way at step 18;
+    # with the rule it deadlocks at step 27 with no overlap, two HAVs face to face inside their braking reach).
     obs = observe([[0.0, 0.0], [17.0, 0.0]], [[0.0, 0.0], [math.pi, math.pi]],
                   goals=[[300.0, 0.0, 0.0], [-300.0, 0.0, math.pi]])
     controller = PreventJack([TRUCK, TRUCK], PHYSICAL)
     first = controller.decide(obs, with_maps=True)
     assert (first.maps["collision"][:, 1:, STRAIGHT] == 1).all() and (first.speed == 0).all()
+    assert not first.moving_blocked.any()  # a wait for the first velocity estimate, not a deadlock
     second = controller.decide(obs, with_maps=True)  # both stood: their velocities are now known to be 0
     assert (second.maps["collision"][:, 1, STRAIGHT] == 0).all()
 
