@@ -14,7 +14,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/pj compare --scenario three-havs --out out/three-havs
+	$(VENV)/bin/pj compare --scenario three-havs --params physical --out out/three-havs
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .
