@@ -96,11 +96,18 @@ GROUND_SIZE_MARGIN = 30.0
 
 COLORS = {
     "tractor": (0.95, 0.65, 0.1, 1.0),
+    "trim": (0.15, 0.15, 0.17, 1.0),
+    "seat": (0.05, 0.05, 0.05, 1.0),
+    "lamp": (1.0, 0.95, 0.7, 1.0),
+    "beacon": (1.0, 0.5, 0.0, 1.0),
     "cart": (0.3, 0.45, 0.7, 1.0),
-    "drawbar": (0.2, 0.2, 0.2, 1.0),
+    "deck": (0.2, 0.28, 0.45, 1.0),
+    "drawbar": (0.9, 0.78, 0.1, 1.0),
     "wheel": (0.08, 0.08, 0.08, 1.0),
+    "hub": (0.75, 0.75, 0.78, 1.0),
     "goal": (0.1, 0.8, 0.2, 0.5),
 }
+"""Visual colours (RGBA): an orange tractor with a dark frame, blue carts, yellow drawbars, light hubs."""
 
 # A cylinder's axis is its local z; a wheel spins about y: rotate +90° about x. MuJoCo quaternion order
 # is (w, x, y, z).
@@ -169,6 +176,11 @@ class VehicleNames:
     def goal(self) -> str:
         return self("goal")
 
+    @property
+    def camera(self) -> str:
+        """The vehicle's tracking camera (`add_tracking_camera`)."""
+        return self("track")
+
 
 PART_NAMES = VehicleNames(None)
 """The names inside one vehicle's own spec (`vehicle_model`), before `fleet_spec` attaches it under v{i}/."""
@@ -199,8 +211,12 @@ def add_defaults(model: mujoco.MjSpec, spec: VehicleSpec) -> dict[str, mujoco.Mj
     class. `vehicle_model` calls it on the vehicle's own spec, so in a fleet every vehicle has its own
     classes (v{i}/wheel, v{i}/hitch, ...) with its own friction, damping and ranges.
 
-    visual       geoms drawn only: no contact, no mass (the bodies carry explicit inertia)
-      tyre       the cylinder drawn around a wheel; drawbar  capsules of drawbar and axle beam; bed  cart box
+    visual       geoms drawn only (group 2): no contact, density 0, and every body carries explicit inertia,
+                 so they change nothing in the physics (tests/test_mjcf.py strips them and replays)
+      tyre, hub, spoke   a wheel: black tyre, light hub, and a spoke that shows the wheel turning
+      paint, trim, frame, steering_wheel, seat, lamp, beacon   the tractor: orange panels, dark chassis and
+                 roll bar, steering wheel, seat, lamps
+      drawbar    capsules of the A-frame drawbar and the dolly beam; deck, bed   the cart's platform and cover
     wheel        the sphere that touches the ground: contype 1 / conaffinity 0, sliding friction only,
                  μ and solref of spec.friction
     wheel_spin   hinge about the axle (y)
@@ -226,15 +242,14 @@ def add_defaults(model: mujoco.MjSpec, spec: VehicleSpec) -> dict[str, mujoco.Mj
     visual.geom.contype, visual.geom.conaffinity = 0, 0
     visual.geom.group = 2
     visual.geom.density = 0.0
-    tyre = add("tyre", visual)
-    tyre.geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER  # its quat is a pose: MJCF saves poses on the geoms
-    tyre.geom.rgba = COLORS["wheel"]
-    drawbar = add("drawbar", visual)
-    drawbar.geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
-    drawbar.geom.rgba = COLORS["drawbar"]
-    bed = add("bed", visual)
-    bed.geom.type = mujoco.mjtGeom.mjGEOM_BOX
-    bed.geom.rgba = COLORS["cart"]
+    for name, shape, colour in (("tyre", "CYLINDER", "wheel"), ("hub", "CYLINDER", "hub"), ("spoke", "BOX", "hub"),
+                                ("drawbar", "CAPSULE", "drawbar"), ("bed", "BOX", "cart"), ("deck", "BOX", "deck"),
+                                ("paint", "BOX", "tractor"), ("trim", "BOX", "trim"), ("frame", "CAPSULE", "trim"),
+                                ("steering_wheel", "CYLINDER", "trim"),
+                                ("seat", "BOX", "seat"), ("lamp", "SPHERE", "lamp"), ("beacon", "SPHERE", "beacon")):
+        part = add(name, visual)
+        part.geom.type = getattr(mujoco.mjtGeom, f"mjGEOM_{shape}")
+        part.geom.rgba = COLORS[colour]
 
     wheel = add("wheel")
     wheel.geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
@@ -414,6 +429,11 @@ def add_axle(
         wheel.add_joint(classes["wheel_spin"], name=wheel_name)
         wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, 0, 0))
         wheel.add_geom(classes["tyre"], name=f"{wheel_name}/tyre", size=(radius, width / 2, 0), quat=_WHEEL_QUAT)
+        # A light hub 5 mm proud of the tyre and a bar across its outer face: a wheel that turns shows it.
+        wheel.add_geom(classes["hub"], name=f"{wheel_name}/hub", size=(0.55 * radius, width / 2 + 0.005, 0),
+                       quat=_WHEEL_QUAT)
+        wheel.add_geom(classes["spoke"], name=f"{wheel_name}/spoke", size=(0.5 * radius, 0.01, 0.08 * radius),
+                       pos=(0.0, sign * (width / 2 + 0.015), 0.0))
         wheel_joints.append(wheel_name)
     parent.add_site(classes["axle"], name=site, pos=(x, 0.0, z))
     return Axle(tuple(wheel_joints), tuple(steer_joints) if steer_joints else None, site)
@@ -447,11 +467,7 @@ def add_tractor(
     chassis_mass = tractor.mass - 2 * KNUCKLE_MASS
     _set_inertia(body, chassis_mass, (tractor.com_ahead, 0.0, tractor.com_height - r),
                  _box_inertia(chassis_mass, tractor.body_size))
-    length, width, height = tractor.body_size
-    clearance = 0.15  # visual only: the chassis box floats 0.15 m above ground
-    body.add_geom(classes["visual"], name=names.tractor("chassis"), type=mujoco.mjtGeom.mjGEOM_BOX,
-                  size=(length / 2, width / 2, height / 2),
-                  pos=(length / 2 - tractor.body_rear, 0.0, clearance + height / 2 - r), rgba=COLORS["tractor"])
+    add_tractor_look(body, classes, names, tractor)
     front = add_axle(parent=body, classes=classes, name=names.tractor("wheel_front"), site=names.axle(0),
                      x=tractor.wheelbase, track=tractor.track, radius=r, width=tractor.wheel_width,
                      wheel_mass=tractor.wheel_mass, friction=friction, steer_range=_inner_wheel_max(tractor))
@@ -461,6 +477,70 @@ def add_tractor(
     hitch_pos = (-tractor.hitch_offset, 0.0, 0.0)
     body.add_site(classes["hitch_point"], name=names.tractor("hitch"), pos=hitch_pos)
     return Tractor(body, front, rear, hitch_pos)
+
+
+def _box(body: mujoco.MjsBody, cls: mujoco.MjsDefault, name: str, *, x: tuple[float, float], half_width: float,
+         z: tuple[float, float], height: float, y: float = 0.0) -> None:
+    """A visual box spanning x = (back, front) and z = (bottom, top) above ground [m] in `body`'s frame, which
+    sits `height` [m] above ground; `half_width` [m] across, centred on `y`."""
+    body.add_geom(cls, name=name, size=((x[1] - x[0]) / 2, half_width, (z[1] - z[0]) / 2),
+                  pos=((x[0] + x[1]) / 2, y, (z[0] + z[1]) / 2 - height))
+
+
+def add_tractor_look(body: mujoco.MjsBody, classes: dict[str, mujoco.MjsDefault], names: VehicleNames,
+                     tractor: TractorSpec) -> None:
+    """What a baggage tractor looks like, in visual geoms only (class visual: no contact, no mass).
+
+    Heights above ground, lengths along the tractor from its rear bumper (body_rear behind the rear axle) to
+    its front (body_size[0] further on): a dark frame between the wheels up to 0.42 m, an orange deck over
+    the wheels (0.52-0.62 m, the tops of 0.5 m wheels stay visible from the side), a hood over the front 45 %
+    up to 1.05 m, the driver's seat over the rear axle with a roll bar behind it up to 1.85 m and an amber
+    beacon on top, a steering wheel on its column, bumpers and headlamps. The numbers are the look of the
+    TUG / TLD class (docs/physics_model.md), not of a data sheet; none of them enters the physics.
+    """
+    length, width, _ = tractor.body_size
+    r = tractor.wheel_radius
+    back, front = -tractor.body_rear, length - tractor.body_rear
+    frame_half = max((tractor.track - tractor.wheel_width) / 2 - 0.03, 0.1)  # between the wheels
+    _box(body, classes["trim"], names.tractor("frame"), x=(back, front), half_width=frame_half, z=(0.12, 0.42),
+         height=r)
+    deck_bottom = max(2 * r + 0.02, 0.3)
+    _box(body, classes["paint"], names.tractor("deck"), x=(back, front), half_width=width / 2,
+         z=(deck_bottom, deck_bottom + 0.1), height=r)
+    deck_top = deck_bottom + 0.1
+    hood_back = front - 0.45 * length
+    _box(body, classes["paint"], names.tractor("hood"), x=(hood_back, front), half_width=width / 2 - 0.05,
+         z=(deck_top, deck_top + 0.43), height=r)
+    _box(body, classes["trim"], names.tractor("bumper_front"), x=(front, front + 0.08), half_width=width / 2,
+         z=(0.2, 0.45), height=r)
+    _box(body, classes["trim"], names.tractor("bumper_rear"), x=(back - 0.08, back), half_width=width / 2,
+         z=(0.2, 0.45), height=r)
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        body.add_geom(classes["lamp"], name=names.tractor(f"lamp_{side}"), size=(0.07, 0, 0),
+                      pos=(front, sign * (width / 2 - 0.2), deck_top + 0.25 - r))
+    # The driver sits over the rear axle, facing forward.
+    seat_x = 0.1
+    _box(body, classes["trim"], names.tractor("seat_post"), x=(seat_x - 0.15, seat_x + 0.15), half_width=0.2,
+         z=(deck_top, deck_top + 0.2), height=r)
+    _box(body, classes["seat"], names.tractor("seat"), x=(seat_x - 0.25, seat_x + 0.25), half_width=0.28,
+         z=(deck_top + 0.2, deck_top + 0.3), height=r)
+    _box(body, classes["seat"], names.tractor("seat_back"), x=(seat_x - 0.3, seat_x - 0.22), half_width=0.28,
+         z=(deck_top + 0.3, deck_top + 0.8), height=r)
+    column_base = (hood_back + 0.05, 0.0, deck_top + 0.4 - r)
+    wheel_centre = (hood_back - 0.25, 0.0, deck_top + 0.65 - r)
+    body.add_geom(classes["frame"], name=names.tractor("steering_column"), size=(0.03, 0, 0),
+                  fromto=(*column_base, *wheel_centre))
+    tilt = -math.radians(35.0)  # the wheel's axis leans back toward the driver, 35° from the vertical
+    body.add_geom(classes["steering_wheel"], name=names.tractor("steering_wheel"), size=(0.18, 0.015, 0),
+                  pos=wheel_centre, quat=(math.cos(tilt / 2), 0.0, math.sin(tilt / 2), 0.0))
+    # Roll bar: two posts behind the seat and a cross bar at 1.85 m, the beacon on it.
+    bar_x, bar_top, post_y = back + 0.12, 1.85 - r, width / 2 - 0.1
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        body.add_geom(classes["frame"], name=names.tractor(f"roll_bar_{side}"), size=(0.04, 0, 0),
+                      fromto=(bar_x, sign * post_y, deck_top - r, bar_x, sign * post_y, bar_top))
+    body.add_geom(classes["frame"], name=names.tractor("roll_bar_top"), size=(0.04, 0, 0),
+                  fromto=(bar_x, -post_y, bar_top, bar_x, post_y, bar_top))
+    body.add_geom(classes["beacon"], name=names.tractor("beacon"), size=(0.08, 0, 0), pos=(bar_x, 0.0, bar_top + 0.1))
 
 
 def _add_passive_joint(body: mujoco.MjsBody, classes: dict[str, mujoco.MjsDefault], names: VehicleNames, k: int,
@@ -508,8 +588,14 @@ def add_cart(
     # ASSUMPTION: the drawbar's and axle beam's mass sits 80 % of the way back, at the axle.
     _set_inertia(drawbar, cart.dolly_mass, (0.8 * dolly_x, 0.0, 0.8 * drop),
                  _box_inertia(cart.dolly_mass, (cart.drawbar_length, cart.track, 0.2)))
-    drawbar.add_geom(classes["drawbar"], name=names.cart(k, "drawbar_bar"), fromto=(0.0, 0.0, 0.0, dolly_x, 0.0, drop),
-                     size=(0.03, 0, 0))
+    # A-frame drawbar: the towing eye, a short bar back from it, two arms to the ends of the dolly beam.
+    eye = min(0.25, 0.3 * cart.drawbar_length)
+    arm = (-eye, 0.0, drop * eye / cart.drawbar_length)
+    drawbar.add_geom(classes["drawbar"], name=names.cart(k, "drawbar_bar"), fromto=(0.0, 0.0, 0.0, *arm),
+                     size=(0.05, 0, 0))
+    for side, sign in (("left", 1.0), ("right", -1.0)):
+        drawbar.add_geom(classes["drawbar"], name=names.cart(k, f"drawbar_{side}"), size=(0.035, 0, 0),
+                         fromto=(*arm, dolly_x, sign * 0.4 * cart.track, drop))
     drawbar.add_geom(classes["drawbar"], name=names.cart(k, "dolly_beam"),
                      fromto=(dolly_x, -cart.track / 2, drop, dolly_x, cart.track / 2, drop), size=(0.04, 0, 0))
     dolly = add_axle(parent=drawbar, classes=classes, name=names.cart(k, "dolly_wheel"), site=names.axle(2 * k + 2),
@@ -521,9 +607,12 @@ def add_cart(
     mass = cart.body_mass + cart.payload_mass
     _set_inertia(body, mass, (-cart.wheelbase / 2, 0.0, cart.com_height - r), _box_inertia(mass, cart.body_size))
     length, width, height = cart.body_size
-    deck = 0.35  # visual only: bed underside 0.35 m above ground
-    body.add_geom(classes["bed"], name=names.cart(k, "bed"), size=(length / 2, width / 2, height / 2),
-                  pos=(-cart.wheelbase / 2, 0.0, deck + height / 2 - r))
+    # Visual only: a 0.1 m platform 0.35 m above ground and the cover on it, 5 cm in from the platform's edges.
+    deck, centre = 0.35, -cart.wheelbase / 2
+    _box(body, classes["deck"], names.cart(k, "deck"), x=(centre - length / 2, centre + length / 2),
+         half_width=width / 2, z=(deck, deck + 0.1), height=r)
+    _box(body, classes["bed"], names.cart(k, "bed"), x=(centre - length / 2 + 0.05, centre + length / 2 - 0.05),
+         half_width=width / 2 - 0.05, z=(deck + 0.1, deck + height), height=r)
     rear = add_axle(parent=body, classes=classes, name=names.cart(k, "wheel"), site=names.axle(2 * k + 3),
                     x=-cart.wheelbase, track=cart.track, radius=r, width=cart.wheel_width, wheel_mass=cart.wheel_mass,
                     friction=friction)
@@ -543,6 +632,32 @@ def drive_servo(spec: VehicleSpec) -> tuple[float, float]:
     kv = (train mass) / τ_v and F_max = drive_torque / wheel radius. It saturates once the rim speed exceeds
     the command by F_max / kv (`braking.brake_pedal` brakes beyond that)."""
     return spec.total_mass / spec.actuators.speed_time_constant, spec.actuators.drive_torque / spec.tractor.wheel_radius
+
+
+TRACKING_TILT = math.radians(40.0)
+"""The tracking camera looks down 40° from the vertical, from the vehicle's right side at the start."""
+
+TRACKING_FOVY = 45.0
+"""Vertical field of view of the tracking camera [°]."""
+
+
+def add_tracking_camera(*, body: mujoco.MjsBody, names: VehicleNames, spec: VehicleSpec) -> None:
+    """A camera that follows the vehicle: MuJoCo's "trackcom" mode keeps its start offset from the centre of
+    mass of the whole train (the tractor's subtree) and its world orientation, so a turning train stays in the
+    picture and the ground does not spin. It frames the straight train at the start with room for it to curl
+    into a turn (half its length again across) in a 4:3 image; `body` is the tractor, its frame at the rear
+    axle, wheel_radius above ground."""
+    tractor = spec.tractor
+    front = tractor.body_size[0] - tractor.body_rear
+    tail = -sum(kinematic_lengths(spec)[1:]) - max(c.body_size[0] - c.wheelbase for c in spec.carts) / 2
+    centre, half_length = (front + tail) / 2, (front - tail) / 2 + 1.5
+    aspect = 4 / 3
+    half = max(half_length / aspect, 0.5 * half_length, 4.0)
+    distance = half / math.tan(math.radians(TRACKING_FOVY / 2))
+    tilt = TRACKING_TILT
+    body.add_camera(name=names.camera, mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, fovy=TRACKING_FOVY,
+                    pos=(centre, -distance * math.sin(tilt), distance * math.cos(tilt) - tractor.wheel_radius),
+                    xyaxes=(1, 0, 0, 0, math.cos(tilt), math.sin(tilt)))
 
 
 def add_actuators(*, model: mujoco.MjSpec, classes: dict[str, mujoco.MjsDefault], names: VehicleNames,
@@ -614,6 +729,7 @@ def add_vehicle(
                         hitch_pos=hitch_pos, hitch_height=hitch_height)
         parent, hitch_pos, hitch_height = cart.body, cart.hitch_pos, cart_spec.wheel_radius
     add_actuators(model=model, classes=classes, names=names, spec=spec, tractor=tractor)
+    add_tracking_camera(body=tractor.body, names=names, spec=spec)
 
 
 def _declare_units(model: mujoco.MjSpec) -> None:
@@ -707,6 +823,42 @@ def _add_goal(model: mujoco.MjSpec, classes, names: VehicleNames, goal: tuple[fl
                              pos=arrow, quat=yaw_quat(heading), size=(0.6, 0.08, 0.02))
 
 
+def set_options(model: mujoco.MjSpec, timestep: float = PhysicsParams.timestep) -> None:
+    """The solver options every model here runs with: implicitfast, Newton, elliptic cones (module docstring)."""
+    model.option.timestep = timestep
+    model.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    model.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    model.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+
+
+def arena_spec(specs: Sequence[VehicleSpec], low: np.ndarray, high: np.ndarray, *,
+               name: str) -> tuple[mujoco.MjSpec, dict[str, mujoco.MjsDefault]]:
+    """The scene without its vehicles: units, the scene's default classes (`add_scene_defaults`, from `specs`),
+    the offscreen buffer, a checkered apron GROUND_SIZE_MARGIN beyond the box [low, high] (world xy [m]), the
+    sun and the camera "overview" on the box. `fleet_spec` attaches the vehicles to it; models/*/scene.xml is
+    it with an <include> of the vehicle's model.xml."""
+    model = mujoco.MjSpec()
+    model.modelname = name
+    _declare_units(model)
+    model.visual.global_.offwidth = 1280
+    model.visual.global_.offheight = 960
+    classes = add_scene_defaults(model, specs)
+    centre, half = (low + high) / 2, (high - low) / 2 + GROUND_SIZE_MARGIN
+    texture = model.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
+                                builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=512, height=512,
+                                rgb1=(0.42, 0.42, 0.42), rgb2=(0.36, 0.36, 0.36))
+    # texuniform: texrepeat counts per metre, so the checker squares are 2 m whatever the plane's size.
+    material = model.add_material(name="apron", texrepeat=(0.5, 0.5), texuniform=True, reflectance=0.0)
+    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
+    model.worldbody.add_geom(classes["ground"], name="ground", pos=(centre[0], centre[1], 0.0),
+                             size=(half[0], half[1], 0.1), material="apron")
+    model.worldbody.add_light(name="sun", pos=(centre[0], centre[1], 50.0), dir=(0.3, 0.3, -1.0),
+                              type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=(0.8, 0.8, 0.8),
+                              ambient=(0.3, 0.3, 0.3), castshadow=False)
+    _add_camera(model, low, high)
+    return model, classes
+
+
 def fleet_spec(
     specs: VehicleSpec | Sequence[VehicleSpec],
     poses: Sequence[tuple[float, float, float]],
@@ -734,37 +886,13 @@ def fleet_spec(
     if not timestep > 0:
         raise ValueError(f"fleet_spec timestep must be > 0 s; got {timestep!r}")
 
-    model = mujoco.MjSpec()
-    model.modelname = name
-    _declare_units(model)
-    model.option.timestep = timestep
-    model.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    model.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    model.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    model.visual.global_.offwidth = 1280
-    model.visual.global_.offheight = 960
-    classes = add_scene_defaults(model, specs)
-
     boxes = np.array([_vehicle_extent(s, p) for s, p in zip(specs, poses, strict=True)])
     low, high = boxes[:, 0].min(axis=0), boxes[:, 1].max(axis=0)
     if goals is not None:
         goal_xy = np.array([g[:2] for g in goals], dtype=float)
         low, high = np.minimum(low, goal_xy.min(axis=0) - 2), np.maximum(high, goal_xy.max(axis=0) + 2)
-    centre, half = (low + high) / 2, (high - low) / 2 + GROUND_SIZE_MARGIN
-
-    texture = model.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
-                                builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=512, height=512,
-                                rgb1=(0.42, 0.42, 0.42), rgb2=(0.36, 0.36, 0.36))
-    # texuniform: texrepeat counts per metre, so the checker squares are 2 m whatever the plane's size.
-    material = model.add_material(name="apron", texrepeat=(0.5, 0.5), texuniform=True, reflectance=0.0)
-    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
-    model.worldbody.add_geom(classes["ground"], name="ground", pos=(centre[0], centre[1], 0.0),
-                             size=(half[0], half[1], 0.1), material="apron")
-    model.worldbody.add_light(name="sun", pos=(centre[0], centre[1], 50.0), dir=(0.3, 0.3, -1.0),
-                              type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=(0.8, 0.8, 0.8),
-                              ambient=(0.3, 0.3, 0.3), castshadow=False)
-    _add_camera(model, low, high)
-
+    model, classes = arena_spec(specs, low, high, name=name)
+    set_options(model, timestep)
     for i, (spec, pose) in enumerate(zip(specs, poses, strict=True)):
         names = VehicleNames(i)
         # The vehicle stands at its pose in its own spec and its frame here is the world's: a frame at the

@@ -178,6 +178,48 @@ def test_a_fleet_has_a_camera_a_light_and_goal_markers():
     assert min(np.diff(ys)) > spec.tractor.body_size[1]  # side by side, not overlapping
 
 
+def _is_visual(geom: mujoco.MjsGeom) -> bool:
+    return geom.contype == 0 and geom.conaffinity == 0 and geom.name != "ground"
+
+
+def test_the_visual_geoms_change_nothing_in_the_physics():
+    """Replay one seeded command sequence on a mixed fleet with every visual geom and with none: bit for bit."""
+    def build() -> mujoco.MjSpec:
+        return mjcf.fleet_spec([preset("baggage-2cart"), preset("baggage-4cart")], [(0.0, -5.0, 0.0), (0.0, 5.0, 0.3)],
+                               goals=[(30.0, 0.0, 0.0)] * 2)
+
+    drawn, bare = build(), build()
+    visuals = [geom for geom in bare.geoms if _is_visual(geom)]
+    assert len(visuals) > 100  # tyres, hubs, the tractor's panels and frame, the carts' decks and covers
+    for geom in visuals:
+        bare.delete(geom)
+    models = [drawn.compile(), bare.compile()]
+    assert models[1].ngeom == models[0].ngeom - len(visuals)
+    ranges = models[0].actuator_ctrlrange
+    commands = np.random.default_rng(3).uniform(ranges[:, 0], ranges[:, 1], size=(20, models[0].nu))
+    trajectories = []
+    for model in models:
+        data = mujoco.MjData(model)
+        qpos = []
+        for step in range(600):  # 6 s, a new random command every 0.3 s
+            data.ctrl[:] = commands[step // 30]
+            mujoco.mj_step(model, data)
+            qpos.append(data.qpos.copy())
+        trajectories.append(np.array(qpos))
+    assert np.abs(trajectories[0][-1] - trajectories[0][0]).max() > 1.0  # the fleet moved
+    assert np.array_equal(trajectories[0], trajectories[1])
+
+
+def test_every_vehicle_has_a_tracking_camera_that_follows_its_train():
+    model = mjcf.fleet_spec(preset("baggage-4cart"), [(0.0, 0.0, 0.0), (0.0, 10.0, 0.5)]).compile()
+    for i in range(2):
+        camera = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, mjcf.VehicleNames(i).camera)
+        assert camera >= 0
+        assert model.cam_mode[camera] == mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM
+        assert model.cam_bodyid[camera] == mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY,
+                                                             mjcf.VehicleNames(i).tractor())
+
+
 # ---------------------------------------------------------------------------------- default classes
 
 
