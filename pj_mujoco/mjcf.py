@@ -66,7 +66,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -914,28 +913,3 @@ def side_by_side_poses(n: int, spec: VehicleSpec, *, gap: float = 2.0) -> list[t
     width = max(spec.tractor.body_size[1], *(c.body_size[1] for c in spec.carts))
     pitch = width + gap
     return [(0.0, (i - (n - 1) / 2) * pitch, 0.0) for i in range(n)]
-
-
-# ------------------------------------------------------------------------------------ models/ files
-
-def generated_models() -> dict[str, mujoco.MjSpec]:
-    """Every file of the repository's models/ and the spec it is generated from (`pj mjcf --regenerate-models DIR`)."""
-    from pj_mujoco.vehicle_spec import preset
-
-    two, four = preset("baggage-2cart"), preset("baggage-4cart")
-    return {
-        "baggage_2cart.xml": vehicle_spec_model(two),
-        "baggage_4cart.xml": vehicle_spec_model(four),
-        "fleet_3.xml": fleet_spec(two, side_by_side_poses(3, two), name="fleet_3"),
-    }
-
-
-def write_models(directory: Path) -> list[Path]:
-    """(Re)write every generated model into `directory`; returns the paths written."""
-    directory.mkdir(parents=True, exist_ok=True)
-    written = []
-    for filename, model in generated_models().items():
-        path = directory / filename
-        path.write_text(model.to_xml())
-        written.append(path)
-    return written

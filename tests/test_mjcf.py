@@ -19,7 +19,7 @@ from pj_app.commands import mjcf as mjcf_command
 from pj_app.commands import view as view_command
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import axle_positions
-from pj_mujoco import mjcf, state
+from pj_mujoco import mjcf, model_files, state
 from pj_mujoco.actuation import ackermann_angles, bicycle_angle
 from pj_mujoco.vehicle_spec import (
     PRESETS,
@@ -45,26 +45,82 @@ def warnings_of(data: mujoco.MjData) -> dict[str, int]:
 # ------------------------------------------------------------------------------------ every model
 
 
-@pytest.mark.parametrize("filename", sorted(mjcf.generated_models()))
-def test_every_generated_model_compiles_and_steps_two_seconds_without_warnings(filename):
-    model = mjcf.generated_models()[filename].compile()
+MODEL_FILES = model_files.generated_models()
+SCENES = sorted(path for path in MODEL_FILES if path.endswith("scene.xml"))
+XML_FILES = sorted(path for path in MODEL_FILES if path.endswith(".xml"))
+
+
+@pytest.fixture(scope="module")
+def written_models(tmp_path_factory) -> Path:
+    """The generated models/ folder, written into a temporary folder (scene.xml files include model.xml)."""
+    folder = tmp_path_factory.mktemp("models")
+    model_files.write_models(folder)
+    return folder
+
+
+def _drive_and_steer(model: mujoco.MjModel, data: mujoco.MjData, speed: float, steering: float) -> None:
+    """Every vehicle's drive at `speed` [m/s] and both knuckles at `steering` [rad], by actuator name."""
+    for i in range(model.nu):
+        name = model.actuator(i).name
+        if name.endswith("drive"):
+            data.ctrl[i] = speed
+        elif "steer_" in name:
+            data.ctrl[i] = steering
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_every_scene_in_models_compiles_and_steps_two_seconds_without_warnings(scene, written_models):
+    model = mujoco.MjModel.from_xml_path(str(written_models / scene))
     data = mujoco.MjData(model)
-    for handles in state.fleet_handles(model):
-        state.write_command(data, handles, 2.0, 0.2)
+    _drive_and_steer(model, data, 2.0, 0.2)
     while data.time < 2.0:
         mujoco.mj_step(model, data)
     assert warnings_of(data) == {}
     assert np.all(np.isfinite(data.qpos))
+    assert data.qpos[0] > 1.0  # the first tractor drove off
 
 
 def test_models_directory_holds_exactly_what_the_generator_writes_now():
-    for filename, model in mjcf.generated_models().items():
-        path = REPO / "models" / filename
-        assert path.is_file(), f"{path} missing: run `pj mjcf --regenerate-models models`"
-        assert path.read_text() == model.to_xml(), f"{path} is stale: run `pj mjcf --regenerate-models models`"
+    models = REPO / "models"
+    on_disk = sorted(str(p.relative_to(models)) for p in models.rglob("*") if p.is_file())
+    assert on_disk == sorted(MODEL_FILES), "run `pj mjcf --regenerate-models models`"
+    for relative, text in MODEL_FILES.items():
+        assert (models / relative).read_text() == text, \
+            f"models/{relative} is stale: run `pj mjcf --regenerate-models models`"
 
 
-# ------------------------------------------------------------------------------------------ names
+@pytest.mark.parametrize(("scene", "build"), [
+    ("baggage_2cart/scene.xml", lambda: mjcf.vehicle_spec_model(preset("baggage-2cart"))),
+    ("baggage_4cart/scene.xml", lambda: mjcf.vehicle_spec_model(preset("baggage-4cart"))),
+    ("fleet_3/scene.xml", lambda: mjcf.fleet_spec(preset("baggage-2cart"),
+                                                  mjcf.side_by_side_poses(3, preset("baggage-2cart")))),
+])
+def test_a_scene_in_models_drives_as_the_generators_own_model(scene, build, written_models):
+    """model.xml + scene.xml (include / attach) hold the physics of the model the testbed builds in memory."""
+    models = [mujoco.MjModel.from_xml_path(str(written_models / scene)), build().compile()]
+    assert len({(m.nbody, m.njnt, m.nu, m.ntendon, m.ncam) for m in models}) == 1
+    np.testing.assert_array_equal(models[0].body_mass, models[1].body_mass)
+    np.testing.assert_array_equal(models[0].opt.timestep, models[1].opt.timestep)
+    qpos = []
+    for model in models:
+        data = mujoco.MjData(model)
+        _drive_and_steer(model, data, 2.0, 0.3)
+        for _ in range(300):
+            mujoco.mj_step(model, data)
+        qpos.append(data.qpos.copy())
+    # MJCF text keeps 6 significant digits (MjSpec.to_xml), so the file's numbers differ from the in-memory ones
+    # by ~1e-6 relative: after 3 s of driving that stays below 1 µm and 1 µrad (measured: 0.2 µm).
+    np.testing.assert_allclose(qpos[0], qpos[1], rtol=0, atol=1e-6)
+
+
+def test_a_vehicle_folder_has_a_readme_with_its_identified_numbers():
+    from pj_mujoco.identify import stored_identifications
+
+    for folder, preset_name in model_files.VEHICLES.items():
+        readme = MODEL_FILES[f"{folder}/README.md"]
+        lag = stored_identifications()[preset_name].speed_lag
+        assert f"`{preset_name}`" in readme and "## Provenance" in readme
+        assert f"{lag:.3f} s" in readme
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
@@ -305,10 +361,9 @@ def test_a_cart_whose_joints_differ_from_the_first_gets_its_own_classes():
     assert "v1/cart3/hitch" not in defaults and "v0/cart1/hitch" not in defaults  # like the first cart
 
 
-@pytest.mark.parametrize("label", ["mixed fleet", *sorted(mjcf.generated_models())])
+@pytest.mark.parametrize("label", ["mixed fleet", *XML_FILES])
 def test_no_geom_joint_or_site_repeats_an_attribute_that_its_class_sets(label):
-    spec = _mixed_fleet() if label == "mixed fleet" else mjcf.generated_models()[label]
-    root = ElementTree.fromstring(spec.to_xml())
+    root = ElementTree.fromstring(_mixed_fleet().to_xml() if label == "mixed fleet" else MODEL_FILES[label])
     defaults = _xml_defaults(root)
     checked = 0
     for element in root.find("worldbody").iter():
@@ -475,7 +530,7 @@ def test_pj_mjcf_writes_a_fleet_that_loads(tmp_path):
 
 def test_pj_mjcf_regenerates_models_into_a_folder(tmp_path):
     assert _command("mjcf", "--regenerate-models", str(tmp_path)) == 0
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(mjcf.generated_models())
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*") if p.is_file()) == sorted(MODEL_FILES)
 
 
 def test_pj_mjcf_refuses_an_unknown_preset_naming_the_known_ones():
@@ -492,7 +547,8 @@ def test_pj_view_renders_a_png_offscreen_or_fails_in_one_line(tmp_path):
               "try:\n    sys.exit(a.run(a))\n"
               "except ValueError as e:\n    print(f'pj view: error: {e}', file=sys.stderr); sys.exit(2)\n")
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "MUJOCO_GL")}
-    done = subprocess.run([sys.executable, "-c", script, "view", str(REPO / "models" / "fleet_3.xml"), "--png",
+    scene = str(REPO / "models" / "fleet_3" / "scene.xml")
+    done = subprocess.run([sys.executable, "-c", script, "view", scene, "--png",
                            str(out), "--width", "320", "--height", "240"], env=env, capture_output=True, text=True,
                           timeout=120)
     if done.returncode == 0:

@@ -19,8 +19,8 @@ def register(subparsers) -> None:
         "mjcf",
         help="write a vehicle or fleet model to MJCF XML",
         description="Generate MuJoCo MJCF for an airport baggage tractor with carts (MjSpec). Examples: "
-        "pj mjcf --preset baggage-4cart --out models/baggage_4cart.xml; "
-        "pj mjcf --preset baggage-2cart --fleet 3 --out models/fleet_3.xml; "
+        "pj mjcf --preset baggage-4cart --out tug4.xml; "
+        "pj mjcf --preset baggage-2cart --fleet 3 --out fleet.xml; "
         "pj mjcf --regenerate-models models; "
         "pj mjcf --identify-braking pj_mujoco/data/identified_braking.json",
     )
@@ -53,7 +53,9 @@ def run_command(args: argparse.Namespace) -> int:
     if args.timestep is not None:
         PhysicsParams(timestep=args.timestep)  # the bounds of the timestep, as one line naming the field
     if args.regenerate_models is not None:
-        for path in mjcf.write_models(args.regenerate_models):
+        from pj_mujoco.model_files import write_models
+
+        for path in write_models(args.regenerate_models):
             print(f"wrote {path}")
         return 0
     if args.identify_braking is not None:

@@ -1,0 +1,24 @@
+<mujoco model="baggage_4cart scene">
+  <include file="model.xml" />
+  <compiler angle="radian" />
+  <visual>
+    <global offwidth="1280" offheight="960" />
+  </visual>
+  <default>
+    <default class="ground">
+      <geom type="plane" contype="0" friction="0.8 0 0" />
+    </default>
+    <default class="goal">
+      <site group="1" rgba="0.1 0.8 0.2 0.5" />
+    </default>
+  </default>
+  <asset>
+    <texture type="2d" colorspace="auto" name="grid" builtin="checker" rgb1="0.42 0.42 0.42" rgb2="0.36 0.36 0.36" width="512" height="512" />
+    <material name="apron" texture="grid" texrepeat="0.5 0.5" texuniform="true" />
+  </asset>
+  <worldbody>
+    <geom name="ground" class="ground" size="40.3 31 0.1" pos="-6.5 0 0" material="apron" />
+    <camera name="overview" quat="0.965926 0.258819 0 0" pos="-6.5 -10.532 18.242" />
+    <light name="sun" castshadow="false" pos="-6.5 0 50" dir="0.276172 0.276172 -0.920575" ambient="0.3 0.3 0.3" diffuse="0.8 0.8 0.8" type="directional" />
+  </worldbody>
+</mujoco>
