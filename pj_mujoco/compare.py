@@ -282,13 +282,14 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
-            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None) -> Comparison:
+            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None, on_scene=None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
     compared up to where it stopped; `errors["physics"]` says why and its outcome is "error".
     on_step(simulator, k, decision): called after every control step's decision; progress(simulator): a
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
+    on_scene(scene): called with the `PhysicsScene` before it runs (a video attaches to its model and data).
     """
     unknown = [s for s in simulators if s not in SIMULATORS]
     if unknown or len(set(simulators)) < 2:
@@ -315,8 +316,10 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
                 runs[name] = actuated_twin(scenario, params, run, physics).run(context_hav=context_hav, on_step=step)
             else:
                 try:
-                    runs[name] = PhysicsScene(scenario, params, run, physics).run(context_hav=context_hav,
-                                                                                   on_step=step)
+                    scene = PhysicsScene(scenario, params, run, physics)
+                    if on_scene is not None:
+                        on_scene(scene)
+                    runs[name] = scene.run(context_hav=context_hav, on_step=step)
                 except PhysicsDiverged as diverged:
                     runs[name], errors[name] = diverged.partial, str(diverged)
     outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}

@@ -51,11 +51,57 @@ def register(subparsers) -> None:
                         help="steering-rate limit [deg/s] (default: the vehicle preset's)")
     parser.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps are logged")
     parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
+    add_video_arguments(parser)
     parser.set_defaults(run=run_command)
+
+
+def add_video_arguments(parser) -> None:
+    """--video and its settings (pj_app/video.py), their defaults read from VideoParams."""
+    from pj_app.video import VideoParams
+
+    video = parser.add_argument_group("video of the physics run (MuJoCo's offscreen renderer, H.264 MP4)")
+    video.add_argument("--video", default=None, metavar="OUT.mp4", help="film the physics run into this file")
+    video.add_argument("--video-cameras", default="all", metavar="LIST",
+                       help="'all' (default: the overview and every vehicle's tracking camera) or a comma-separated "
+                            "list of overview, HAV indices and HAV names")
+    video.add_argument("--video-fps", type=float, default=default(VideoParams, "fps"),
+                       help="frames per second (default %(default)s)")
+    video.add_argument("--video-speed", type=float, default=default(VideoParams, "speed"),
+                       help="simulated seconds per video second (default %(default)s: real time)")
+    video.add_argument("--video-tile", default=f"{default(VideoParams, 'tile_width')}x"
+                                               f"{default(VideoParams, 'tile_height')}", metavar="WxH",
+                       help="one camera's picture [px] (default %(default)s); the frame is a grid of them")
+
+
+def video_recorder(args, scenario, simulators, dt: float):
+    """The `PhysicsVideo` that --video asks for, checked before any run starts (None without --video)."""
+    if args.video is None:
+        return None
+    from pj_app import video
+    from pj_app.commands import check_output_file
+
+    if "physics" not in simulators:
+        raise ValueError(f"--video films the physics run; --simulators {','.join(simulators)} has none")
+    check_output_file(args.video, "--video")
+    width, _, height = args.video_tile.partition("x")
+    if not (width.isdigit() and height.isdigit()):
+        raise ValueError(f"--video-tile must be WIDTHxHEIGHT in pixels, e.g. 640x480; got {args.video_tile!r}")
+    params = video.VideoParams(fps=args.video_fps, speed=args.video_speed, tile_width=int(width),
+                               tile_height=int(height))
+    params.every(dt)  # fps and speed that fall between control steps: one line now, not after the twins ran
+    cameras = video.camera_names(args.video_cameras, [hav.name or str(i) for i, hav in enumerate(scenario.havs)])
+    video.use_offscreen_gl()
+    video.check_offscreen()
+    return video.PhysicsVideo(args.video, cameras, params)
 
 
 def run_command(args) -> int:
     from pathlib import Path
+
+    if args.video is not None:
+        from pj_app.video import use_offscreen_gl
+
+        use_offscreen_gl()  # before mujoco is imported
 
     from pj_app import scenarios
     from pj_app.output import write_comparison
@@ -71,9 +117,24 @@ def run_command(args) -> int:
     steer_rate = None if args.steer_rate is None else math.radians(args.steer_rate)
     physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate)
     run = dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
-    result = compare.compare(scenario, load_preset(args.params), run, physics, context_hav=args.context_hav,
-                             simulators=simulators, progress=None if args.no_progress else progress_bars(run.max_steps))
+    params = load_preset(args.params)
+    film = video_recorder(args, scenario, simulators, params.dt)
+
+    def on_step(simulator, k, decision):
+        if simulator == "physics":
+            film.on_step(k)
+
+    try:
+        result = compare.compare(scenario, params, run, physics, context_hav=args.context_hav, simulators=simulators,
+                                 progress=None if args.no_progress else progress_bars(run.max_steps),
+                                 on_scene=None if film is None else film.attach,
+                                 on_step=None if film is None else on_step)
+    finally:
+        if film is not None:
+            film.close()
     paths = write_comparison(result, out, recording=not args.no_recording)
+    if film is not None:
+        paths["video"] = Path(args.video)
     print(format_comparison(result))
     for name, path in paths.items():
         print(f"{name:>14}: {path}")
