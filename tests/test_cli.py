@@ -25,3 +25,24 @@ def test_a_bad_simulator_list_is_refused_by_name_before_any_run(simulators, tmp_
 def test_a_bad_acceleration_list_is_refused_by_the_sweep(accel, tmp_path, capsys):
     assert main(["sweep", "--accel", accel, "--out", str(tmp_path / "out")]) == 2
     assert "--accel" in capsys.readouterr().err
+
+
+def test_pj_twin_shows_its_progress_on_stderr_unless_told_not_to(capsys):
+    argv = ["twin", "--havs", "2", "--density", "0.1", "--seed", "1", "--max-steps", "40"]
+    assert main(argv) == 0
+    shown = capsys.readouterr()
+    assert "twin" in shown.err and "step" in shown.err  # the tqdm bar: "twin: ...| 40/40 [..., step/s]"
+    assert main([*argv, "--no-progress"]) == 0
+    quiet = capsys.readouterr()
+    assert quiet.err == "" and quiet.out == shown.out
+
+
+@pytest.mark.parametrize("command", ["twin", "compare", "sweep", "study swarm", "identify"])
+def test_every_long_command_takes_no_progress(command):
+    from pj_app.cli import build_parser
+
+    parser = build_parser()
+    words = command.split()
+    required = {"compare": ["--out", "x"], "sweep": ["--out", "x"], "study": ["--out", "x"],
+                "identify": ["--preset", "baggage-2cart"]}.get(words[0], [])
+    assert parser.parse_args([*words, *required, "--no-progress"]).no_progress is True

@@ -27,6 +27,7 @@ def register(subparsers) -> None:
     parser.add_argument("--write", type=Path, default=None, metavar="FILE",
                         help="write the identified values into FILE (the shipped one is "
                              "pj_mujoco/data/identified_actuators.json)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(run=run_command)
 
 
@@ -37,13 +38,15 @@ def run_command(args: argparse.Namespace) -> int:
     for name in args.preset:
         preset(name)  # an unknown name fails before any simulation
     PhysicsParams(timestep=args.timestep)
+    from tqdm import tqdm
+
     found = []
     print(f"{'preset':<14} {'tau_v [s]':>9} {'T_v [s]':>8} {'K_v':>7} {'rms v [m/s]':>11} {'tau_phi [s]':>11} "
           f"{'T_phi [s]':>9} {'K_phi':>7} {'rms phi [deg]':>13}")
-    for name in args.preset:
+    for name in tqdm(args.preset, desc="identify", unit="preset", leave=False, disable=args.no_progress):
         item = identify(name, args.timestep)
         found.append(item)
-        print(f"{name:<14} {item.speed_lag:>9.4f} {item.speed_delay:>8.3f} {item.speed_gain:>7.4f} "
+        tqdm.write(f"{name:<14} {item.speed_lag:>9.4f} {item.speed_delay:>8.3f} {item.speed_gain:>7.4f} "
               f"{item.speed_rms:>11.4f} {item.steering_lag:>11.4f} {item.steering_delay:>9.3f} "
               f"{item.steering_gain:>7.4f} {math.degrees(item.steering_rms):>13.4f}")
     if args.write is not None:

@@ -44,13 +44,14 @@ def register(subparsers) -> None:
 
 
 def run_command(args) -> int:
+    import contextlib
     from pathlib import Path
 
     import pandas as pd
     from tqdm import tqdm
 
     from pj_app import scenarios
-    from pj_app.commands.compare import check_writable, parse_simulators
+    from pj_app.commands.compare import check_writable, parse_simulators, progress_bars
     from pj_core.params import load_preset
     from pj_core.twin import Twin
     from pj_mujoco import compare
@@ -63,13 +64,17 @@ def run_command(args) -> int:
     out = Path(args.out)
     check_writable(out)
     params, run_params = load_preset(args.params), dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
-    twin = Twin(scenario, params, run_params).run() if "twin" in simulators else None
+    bars = None if args.no_progress else progress_bars(run_params.max_steps)
+    twin = None
+    if "twin" in simulators:
+        with bars("twin") if bars else contextlib.nullcontext(None) as tick:
+            twin = Twin(scenario, params, run_params).run(on_step=tick)
     rows = []
     settings = [(a, r) for r in rates for a in accelerations]
     for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=args.no_progress):
         physics = PhysicsParams(timestep=args.timestep, acceleration=acceleration, steering_rate=rate)
         result = compare.compare(scenario, params, run_params, physics, context_hav=None, twin=twin,
-                                 simulators=simulators)
+                                 simulators=simulators, progress=bars)
         row = result.run_summary()
         row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
         row["physics_error"] = result.physics_error

@@ -38,6 +38,7 @@ def register(subparsers) -> None:
     out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
     out.add_argument("--rrd", metavar="FILE.rrd", help="write a Rerun recording of the run")
     out.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps go to the recording")
+    out.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(run=run_command)
 
 
@@ -65,7 +66,11 @@ def run_command(args) -> int:
                     arrival_heading=math.radians(args.arrival_heading))
     if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
-    result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None)
+    from tqdm import tqdm
+
+    with tqdm(total=run.max_steps, desc="twin", unit="step", leave=False, disable=args.no_progress) as steps:
+        result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None,
+                                                 on_step=lambda k, decision: steps.update(1))
     if args.trace:
         import pandas as pd
 
