@@ -6,11 +6,14 @@
     pj_app      everything
 
 Every import counts, also the ones inside functions: a circle broken by a late import is still a circle.
+A package's __init__ exports its public names (`from pj_core import Twin`), imported on first use from a table
+`_EXPORTS` of its own modules: it imports only from its own package, and no exported name hides a module.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib
 from pathlib import Path
 
 import pytest
@@ -62,8 +65,8 @@ def test_a_layer_imports_nothing_above_it(package):
 def test_no_modules_of_the_project_import_each_other_in_a_circle():
     modules = project_modules()
     graph = {name: {m for m in imports_of(path) if m in modules and m != name} for name, path in modules.items()}
-    # a package's __init__ that only hands names on would tie everything together: none of ours imports
-    assert all(not graph[p] for p in PACKAGES if p in graph), "package __init__ files import nothing"
+    # a package's __init__ hands on only its own package's names (test_a_package_exports_only_its_own_names)
+    assert all(m.startswith(p + ".") for p in PACKAGES if p in graph for m in graph[p])
     state: dict[str, int] = {}
     stack: list[str] = []
 
@@ -82,3 +85,30 @@ def test_no_modules_of_the_project_import_each_other_in_a_circle():
     for name in sorted(graph):
         if name not in state:
             visit(name)
+
+
+def exports_of(package: str) -> dict[str, str]:
+    """The `_EXPORTS` table of a package's __init__: name -> "module" or "module:attribute"."""
+    tree = ast.parse((REPO / package / "__init__.py").read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and [getattr(t, "id", None) for t in node.targets] == ["_EXPORTS"]:
+            return ast.literal_eval(node.value)
+    return {}
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_a_package_exports_only_its_own_names_and_none_hides_a_module(package):
+    exports = exports_of(package)
+    assert exports, f"{package}/__init__.py exports nothing"
+    init = REPO / package / "__init__.py"
+    project = [m for m in imports_of(init) if m.split(".")[0] in PACKAGES]
+    assert all(m.startswith(package + ".") for m in project), project
+    submodules = {p.stem for p in (REPO / package).glob("*.py")} | {p.name for p in (REPO / package).iterdir()
+                                                                    if (p / "__init__.py").exists()}
+    assert not set(exports) & submodules, "an exported name would hide the module of the same name"
+    module = importlib.import_module(package)
+    for name, target in exports.items():
+        source, _, attribute = target.partition(":")
+        assert source.startswith(package + "."), f"{package}.{name} comes from {source}"
+        assert getattr(module, name) is getattr(importlib.import_module(source), attribute or name)
+    assert sorted(module.__all__) == sorted(exports)
