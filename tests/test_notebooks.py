@@ -1,13 +1,15 @@
 """The analysis notebooks under notebooks/ execute top to bottom on small data the test makes.
 
-Each notebook is a jupytext percent-format .py file; it is read with `jupytext.read` and run with
-`nbclient.NotebookClient` in a kernel that is this interpreter (a kernelspec written to a temporary
-JUPYTER_PATH, so a clean CI machine needs no `ipykernel install`).
+Each notebook is a jupytext percent-format .py file. The swarm notebook is converted and run with the two
+commands docs/studies.md gives (`jupytext --to ipynb`, `jupyter execute`); the comparison notebook is read
+with `jupytext.read` and run with `nbclient.NotebookClient`; both in a kernel that is this interpreter (a
+kernelspec written to a temporary JUPYTER_PATH, so a clean CI machine needs no `ipykernel install`).
 """
 
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -43,16 +45,27 @@ def execute_notebook(path: Path, kernel_name: str, cwd: Path):
     return notebook
 
 
-def test_the_swarm_study_notebook_runs_on_a_tiny_study(tmp_path, kernel, monkeypatch):
+def test_the_swarm_study_notebook_runs_on_a_tiny_study_with_the_commands_docs_studies_gives(tmp_path, kernel,
+                                                                                             monkeypatch):
+    """docs/studies.md: `jupytext --to ipynb --output X.ipynb notebooks/swarm_study.py`, then `jupyter execute
+    --inplace X.ipynb` (here with the test's kernel, `--kernel_name`)."""
+    pytest.importorskip("jupytext")
+    pytest.importorskip("nbclient")
     study = tmp_path / "swarm"
     assert main(["study", "swarm", "--sizes", "1,2", "--densities", "0.1", "--runs", "2", "--max-steps", "300",
                  "--workers", "1", "--no-progress", "--out", str(study)]) == 0
     monkeypatch.setenv("PJ_STUDY_DIR", str(study))
-    notebook = execute_notebook(NOTEBOOKS / "swarm_study.py", kernel, tmp_path)
-    outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.get("outputs", [])]
+    ipynb = tmp_path / "out" / "swarm_study.ipynb"
+    ipynb.parent.mkdir()  # mkdir -p out
+    for command in (["jupytext", "--to", "ipynb", "--output", str(ipynb), str(NOTEBOOKS / "swarm_study.py")],
+                    ["jupyter", "execute", "--inplace", f"--kernel_name={kernel}", str(ipynb)]):
+        done = subprocess.run([sys.executable, "-m", *command], capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+    notebook = json.loads(ipynb.read_text())
+    outputs = [output for cell in notebook["cells"] if cell["cell_type"] == "code" for output in cell["outputs"]]
     assert not [o for o in outputs if o.get("output_type") == "error"]
     assert any("image/png" in o.get("data", {}) for o in outputs), "the notebook should show a figure"
-    printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
+    printed = "".join("".join(o.get("text", "")) for o in outputs if o.get("output_type") == "stream")
     assert "swarm study: 4 of 4 runs finished" in printed
 
 
