@@ -76,6 +76,8 @@ def main(output: Path = DEFAULT_OUTPUT) -> Path:
         title = f"{word}: {path.length:.1f} m" + (" (shortest)" if word == best else "")
         ax.set_title(title, fontweight="bold" if word == best else "normal")
         ax.set_aspect("equal")
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
         ax.grid(alpha=0.3)
 
     geometry = HAVGeometry((3.0, 4.0, 5.0))
@@ -96,6 +98,8 @@ def main(output: Path = DEFAULT_OUTPUT) -> Path:
     draw_pose(ax_path, target, "tab:red")
     ax_path.set_title(f"l0 = 3 m truck, R_min = {geometry.min_turning_radius:.2f} m, starts 0.5 m left")
     ax_path.set_aspect("equal")
+    ax_path.set_xlabel("x [m]")
+    ax_path.set_ylabel("y [m]")
     ax_path.grid(alpha=0.3)
     ax_path.legend(loc="center left", fontsize=8)
     ax_error.axhline(GoalParams().replan_deviation, color="tab:red", linestyle="--", label="±e_P^max (replan)")

@@ -9,13 +9,17 @@
                          avg_speed.png     the same for average speed [m/s] on a linear axis (b)
     avoid-jack           completion.png    task completion per N_H beside the paper's values
     params               params.png        deadlock and livelock share per candidate value, one panel per
-                                           parameter; the selected value outlined (paper Fig. "param study")
+                                           parameter titled with the paper's symbol and unit, values with their
+                                           unit; the selected value outlined (paper Fig. "param study")
 
 Every function returns a `matplotlib.figure.Figure`; `draw_study` saves them as PNG.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -211,6 +215,35 @@ def completion(comparison: pd.DataFrame):
     return fig
 
 
+_DOC_ROW = re.compile(r"^\s{4}(\w+)\s+(\S+)\s+\[([^\]]*)\]")
+
+
+def parameter_label(path: str) -> tuple[str, str]:
+    """(symbol, unit) of a controller parameter named by its `path` ("evade.weight" -> ("$w_{evade}$", "")),
+    read from the symbol table in its dataclass's docstring (pj_core/params.py), the one place that names them.
+
+    symbol: matplotlib mathtext of the paper's symbol, or the path where the docstring gives none ("-");
+    unit: as the docstring writes it, "" for dimensionless ([-]).
+    """
+    from pj_core.params import ControllerParams
+
+    owner: type = ControllerParams
+    *groups, name = path.split(".")
+    for group in groups:
+        owner = {f.name: f for f in dataclasses.fields(owner)}[group].type
+        owner = getattr(sys.modules[ControllerParams.__module__], owner) if isinstance(owner, str) else owner
+    for line in (owner.__doc__ or "").splitlines():
+        match = _DOC_ROW.match(line)
+        if match and match.group(1) == name:
+            symbol, unit = match.group(2), match.group(3).strip()
+            if symbol == "-":
+                return path, "" if unit == "-" else unit
+            # d_evade^LA -> d_{evade}^{LA}; Δ_{I_prog} -> Δ_{I_{prog}}
+            math = re.sub(r"([_^])(?!\{)([^\s_^{}]+)", r"\1{\2}", symbol)
+            return f"${math}$", "" if unit == "-" else unit
+    return path, ""
+
+
 def params_study(optima: pd.DataFrame, cells: pd.DataFrame):
     """Deadlock (red) and livelock (blue) share per candidate value, one panel per parameter.
 
@@ -240,8 +273,9 @@ def params_study(optima: pd.DataFrame, cells: pd.DataFrame):
             runs = group["runs"].where(group["runs"] > 0).to_numpy(dtype=float)
             dead, live = 100 * group["deadlocks"] / runs, 100 * group["livelocks"] / runs
             dead, live = np.nan_to_num(dead.to_numpy()), np.nan_to_num(live.to_numpy())
-            labels = [f"{v:g}" + (" (b)" if v == b else "") for v, b in zip(group["value"], group["baseline_value"],
-                                                                           strict=True)]
+            symbol, unit = parameter_label(parameter)
+            labels = [f"{v:g}" + (f" {unit}" if unit else "") + (" (b)" if v == b else "")
+                      for v, b in zip(group["value"], group["baseline_value"], strict=True)]
             selected = group["selected"].to_numpy(dtype=bool)
         x = np.arange(len(labels))
         edge = ["black" if s else "none" for s in selected]
@@ -255,7 +289,8 @@ def params_study(optima: pd.DataFrame, cells: pd.DataFrame):
                         fmt="none", ecolor="0.3", elinewidth=0.8, capsize=2)
             ax.axhline(100 * baseline_share, color="0.4", linestyle="--", linewidth=0.8, zorder=0)
         ax.set_xticks(x, labels, fontsize=7, rotation=30 if len(x) > 4 else 0)
-        ax.set_title("final set" if parameter == "tuned" else parameter, fontsize=9)
+        title = "final set" if parameter == "tuned" else f"{symbol}" + (f" [{unit}]" if unit else "")
+        ax.set_title(title, fontsize=10)
         ax.set_ylim(0, min(100.0, top * 1.08))
     for ax in axes[len(panels):]:
         ax.set_visible(False)

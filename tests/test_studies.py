@@ -491,3 +491,13 @@ def test_a_single_run_with_an_overlap_among_many_is_counted_not_rounded_away(tmp
     report = write_report(tmp_path, figures=False)
     assert report.cells["collision_run_count"].tolist() == [1]
     assert "0/1/0" in report.text  # jackknife / footprint overlap / chain collision runs; 1/300 is "0.3 %"
+
+
+def test_the_params_figure_names_each_parameter_by_its_symbol_and_unit_from_the_params_docstrings():
+    from pj_studies.figures import parameter_label
+
+    assert parameter_label("evade.lookahead") == ("$d_{evade}^{LA}$", "m")
+    assert parameter_label("progress.period") == ("$N_{prog}$", "steps")
+    assert parameter_label("evade.weight") == ("$w_{evade}$", "")
+    labels = [parameter_label(path) for path in studies.DEFAULT_PARAMETERS]
+    assert all(symbol.startswith("$") for symbol, _ in labels)  # none falls back to its code name
