@@ -2,9 +2,11 @@
 
     pj compare --scenario three-havs --out out/three-havs --video out/three-havs/physics.mp4
 
-Each frame is a mosaic of tiles, left to right and top to bottom: the scene's fixed camera `overview`
-(framing the starts and the goals), then the tracking camera `v{i}/track` of every chosen vehicle (it
-follows the train's centre of mass, `pj_mujoco.mjcf.add_tracking_camera`). The video is taken from the
+Each frame is a mosaic of tiles, left to right and top to bottom: `fleet` (a free camera that frames
+every vehicle in each frame), then the tracking camera `v{i}/track` of every chosen vehicle in HAV order
+(it follows the train's centre of mass, `pj_mujoco.mjcf.add_tracking_camera`); `overview`, the scene's
+fixed camera on the starts and goals, can be chosen too. While filming, the physics run's real-time factor
+counts the rendering. The video is taken from the
 physics scene while it runs, after each control step's decision and before its physics steps, every
 `VideoParams.speed / (fps · Δt)` control steps, plus the state the run ended in. Rendering reads the
 state and writes nothing into it: the run is the same with and without a video (tests/test_video.py).
@@ -27,7 +29,17 @@ import numpy as np
 from pj_core.checks import require
 
 OVERVIEW = "overview"
-"""The scene's fixed camera (`pj_mujoco.mjcf`)."""
+"""The scene's fixed camera (`pj_mujoco.mjcf`): it frames the starts and the goals."""
+
+FLEET = "fleet"
+"""A free camera that frames every vehicle in each frame (`PhysicsVideo.aim_at_fleet`): the overview that
+follows the fleet, closer than the fixed one when the goals lie far apart."""
+
+FLEET_ELEVATION = -55.0
+"""The fleet camera looks down 55° [°], from the scene's −y side (azimuth 90°: image right = world +x)."""
+
+FLEET_MARGIN = 6.0
+"""Room around the vehicles in the fleet camera's picture [m]."""
 
 
 @dataclass(frozen=True)
@@ -95,22 +107,22 @@ def check_offscreen() -> None:
 
 
 def camera_names(selection: str, hav_names: Sequence[str]) -> list[str]:
-    """The cameras of `--video-cameras`: "all" (the overview and every vehicle's), or a comma-separated list of
-    "overview", HAV indices and HAV names; ValueError naming the option for anything else."""
+    """The cameras of `--video-cameras`: "all" (the fleet camera and every vehicle's), or a comma-separated list
+    of "fleet", "overview", HAV indices and HAV names; ValueError naming the option for anything else."""
     from pj_mujoco.mjcf import VehicleNames
 
     if selection.strip() == "all":
-        return [OVERVIEW] + [VehicleNames(i).camera for i in range(len(hav_names))]
+        return [FLEET] + [VehicleNames(i).camera for i in range(len(hav_names))]
     cameras = []
     for item in (part.strip() for part in selection.split(",")):
-        if item == OVERVIEW:
-            cameras.append(OVERVIEW)
+        if item in (FLEET, OVERVIEW):
+            cameras.append(item)
         elif item.isdigit() and int(item) < len(hav_names):
             cameras.append(VehicleNames(int(item)).camera)
         elif item in hav_names:
             cameras.append(VehicleNames(list(hav_names).index(item)).camera)
         else:
-            raise ValueError(f"--video-cameras must be 'all' or a list of overview, HAV indices "
+            raise ValueError(f"--video-cameras must be 'all' or a list of fleet, overview, HAV indices "
                              f"0..{len(hav_names) - 1} and HAV names {list(hav_names)}; got {item!r}")
     if not cameras:
         raise ValueError("--video-cameras names no camera")
@@ -140,7 +152,8 @@ class PhysicsVideo:
         import mujoco
 
         model = scene.model
-        missing = [c for c in self.cameras if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, c) < 0]
+        missing = [c for c in self.cameras
+                   if c != FLEET and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, c) < 0]
         if missing:
             raise ValueError(f"--video-cameras: the scene has no camera {missing[0]!r}")
         p = self.params
@@ -150,6 +163,9 @@ class PhysicsVideo:
         model.vis.global_.offheight = max(model.vis.global_.offheight, p.tile_height)
         self._scene = scene
         self._renderer = mujoco.Renderer(model, p.tile_height, p.tile_width)
+        self._fleet = mujoco.MjvCamera()
+        self._fleet.type = mujoco.mjtCamera.mjCAMERA_FREE
+        self._fleet.azimuth, self._fleet.elevation = 90.0, FLEET_ELEVATION
         self.columns, self.rows = grid(len(self.cameras))
         self._mosaic = np.zeros((self.rows * p.tile_height, self.columns * p.tile_width, 3), dtype=np.uint8)
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -162,12 +178,25 @@ class PhysicsVideo:
         if step % self.every == 0:
             self.frame()
 
+    def aim_at_fleet(self) -> None:
+        """Point the fleet camera at the middle of every vehicle body, from a distance at which the bodies' xy
+        box with FLEET_MARGIN around it fits the tile's vertical field of view (and its width the horizontal)."""
+        model, data = self._scene.model, self._scene.data
+        xy = data.xpos[1:, :2]  # every body but the world: the vehicles
+        low, high = xy.min(axis=0) - FLEET_MARGIN, xy.max(axis=0) + FLEET_MARGIN
+        aspect = self.params.tile_width / self.params.tile_height
+        half = max((high[1] - low[1]) / 2, (high[0] - low[0]) / 2 / aspect)
+        self._fleet.lookat[:] = ((low[0] + high[0]) / 2, (low[1] + high[1]) / 2, 0.0)
+        self._fleet.distance = half / math.tan(math.radians(model.vis.global_.fovy / 2))
+
     def render(self) -> np.ndarray:
         """The mosaic of the scene's state now, (rows·h, columns·w, 3) uint8."""
         p = self.params
         for i, camera in enumerate(self.cameras):
             row, column = divmod(i, self.columns)
-            self._renderer.update_scene(self._scene.data, camera=camera)
+            if camera == FLEET:
+                self.aim_at_fleet()
+            self._renderer.update_scene(self._scene.data, camera=self._fleet if camera == FLEET else camera)
             self._mosaic[row * p.tile_height:(row + 1) * p.tile_height,
                          column * p.tile_width:(column + 1) * p.tile_width] = self._renderer.render()
         return self._mosaic

@@ -26,9 +26,9 @@ def test_video_params_refuse_bad_values_naming_the_field():
     assert video.VideoParams(fps=10.0, speed=2.0).every(0.05) == 4
 
 
-def test_the_cameras_are_the_overview_and_each_chosen_vehicles_tracking_camera():
+def test_the_cameras_are_the_fleet_camera_and_each_chosen_vehicles_tracking_camera():
     names = ["tug-a", "tug-b", "tug-c"]
-    assert video.camera_names("all", names) == ["overview", "v0/track", "v1/track", "v2/track"]
+    assert video.camera_names("all", names) == ["fleet", "v0/track", "v1/track", "v2/track"]
     assert video.camera_names("overview, 2, tug-a", names) == ["overview", "v2/track", "v0/track"]
     with pytest.raises(ValueError, match="--video-cameras .* got 'tug-z'"):
         video.camera_names("tug-z", names)
@@ -49,7 +49,7 @@ common = ["compare", "--scenario", "three-havs", "--simulators", "twin,physics",
 status = main(common + ["--out", out + "/plain"])
 if status == 0:
     status = main(common + ["--out", out + "/filmed", "--video", film, "--video-tile", "96x64",
-                            "--video-cameras", "overview,tug-b", "--video-fps", "20"])
+                            "--video-cameras", "fleet,tug-b", "--video-fps", "20"])
 sys.exit(status)
 """
 
@@ -69,7 +69,7 @@ def test_a_filmed_physics_run_is_the_same_run_and_its_video_shows_it(tmp_path):
     reader = imageio_ffmpeg.read_frames(str(film))
     meta = next(reader)
     frames = [np.frombuffer(f, dtype=np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for f in reader]
-    assert meta["size"] == (2 * 96, 64)  # two tiles side by side: the overview and tug-b's camera
+    assert meta["size"] == (2 * 96, 64)  # two tiles side by side: the fleet camera and tug-b's
     assert len(frames) == 30 + 1  # one per control step at 20 fps, and the state the run ended in
     first, last = frames[0].astype(int), frames[-1].astype(int)
     assert first.std() > 5  # a picture, not a blank

@@ -3,10 +3,12 @@
     pj compare --scenario three-havs --out out/three-havs
     pj compare --scenario my_scene.json --accel 2 --out out/mine
     pj compare --scenario ten-havs --simulators twin,physics --out out/ten
+    pj compare --scenario three-havs --out out/three-havs --video out/three-havs/physics.mp4
 
 Writes summary.parquet (per HAV and pair), havs.parquet, one trace per simulator ({sim}_trace.parquet),
 run.json and recording.rrd into --out, prints the outcomes and the per-pair table, and how to open the
-recording. The measures are explained in pj_mujoco/compare.py and docs/comparison.md.
+recording; with --video also a film of the physics run (pj_app/video.py). The measures are explained in
+pj_mujoco/compare.py and docs/comparison.md.
 """
 
 from __future__ import annotations
@@ -62,8 +64,9 @@ def add_video_arguments(parser) -> None:
     video = parser.add_argument_group("video of the physics run (MuJoCo's offscreen renderer, H.264 MP4)")
     video.add_argument("--video", default=None, metavar="OUT.mp4", help="film the physics run into this file")
     video.add_argument("--video-cameras", default="all", metavar="LIST",
-                       help="'all' (default: the overview and every vehicle's tracking camera) or a comma-separated "
-                            "list of overview, HAV indices and HAV names")
+                       help="'all' (default: the fleet camera, which frames every vehicle, and each vehicle's "
+                            "tracking camera) or a comma-separated list of fleet, overview (the scene's fixed "
+                            "camera), HAV indices and HAV names")
     video.add_argument("--video-fps", type=float, default=default(VideoParams, "fps"),
                        help="frames per second (default %(default)s)")
     video.add_argument("--video-speed", type=float, default=default(VideoParams, "speed"),
