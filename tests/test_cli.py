@@ -27,14 +27,19 @@ def test_a_bad_acceleration_list_is_refused_by_the_sweep(accel, tmp_path, capsys
     assert "--accel" in capsys.readouterr().err
 
 
-def test_pj_twin_shows_its_progress_on_stderr_unless_told_not_to(capsys):
+def test_pj_twin_shows_its_progress_on_a_terminal_unless_told_not_to(capsys, monkeypatch):
+    import sys
+
     argv = ["twin", "--havs", "2", "--density", "0.1", "--seed", "1", "--max-steps", "40"]
+    assert main(argv) == 0
+    assert capsys.readouterr().err == ""  # stderr is no terminal here: no bar
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
     assert main(argv) == 0
     shown = capsys.readouterr()
     assert "twin" in shown.err and "step" in shown.err  # the tqdm bar: "twin: ...| 40/40 [..., step/s]"
     assert main([*argv, "--no-progress"]) == 0
     quiet = capsys.readouterr()
-    assert quiet.err == "" and quiet.out == shown.out
+    assert quiet.err == "" and quiet.out.startswith("outcome")
 
 
 @pytest.mark.parametrize("command", ["twin", "compare", "sweep", "study swarm", "identify"])

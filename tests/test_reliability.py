@@ -314,7 +314,7 @@ def places(tmp_path):
     readonly = tmp_path / "readonly"
     readonly.mkdir()
     readonly.chmod(0o500)
-    model = Path(__file__).parents[1] / "models" / "baggage_2cart.xml"
+    model = Path(__file__).parents[1] / "models" / "baggage_2cart" / "scene.xml"
     yield {"tmp": str(tmp_path), "file": str(tmp_path / "file.txt"), "readonly": str(readonly), "model": str(model)}
     readonly.chmod(0o700)
 

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import os
@@ -55,3 +56,25 @@ def check_range(value, option: str, low: float, high: float, unit: str = "") -> 
     if not ok:
         raise ValueError(f"{option} must be a finite number in [{low:g}, {high:g}]{' ' + unit if unit else ''}; "
                          f"got {value!r}")
+
+
+@contextlib.contextmanager
+def step_bar(total: int, description: str, *, disable: bool = False):
+    """A tqdm bar of control steps on stderr, as an `on_step(k, decision)` callback: only where stderr is a
+    terminal (tqdm's disable=None), never with `disable` (--no-progress). The bar appears at the first step,
+    so that a run refused while it is set up (bounds, memory) prints its one-line error alone."""
+    from tqdm import tqdm
+
+    bar = None
+
+    def tick(k, decision) -> None:
+        nonlocal bar
+        if bar is None:
+            bar = tqdm(total=total, desc=description, unit="step", leave=False, disable=True if disable else None)
+        bar.update(1)
+
+    try:
+        yield tick
+    finally:
+        if bar is not None:
+            bar.close()

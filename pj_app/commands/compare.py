@@ -162,16 +162,9 @@ def check_writable(out) -> None:
 
 def progress_bars(max_steps: int):
     """A `compare(progress=...)` factory: one tqdm bar of control steps per simulator run (on stderr)."""
-    import contextlib
+    from pj_app.commands import step_bar
 
-    from tqdm import tqdm
-
-    @contextlib.contextmanager
-    def bar(simulator: str):
-        with tqdm(total=max_steps, desc=f"{simulator:>8}", unit="step", leave=False) as steps:
-            yield lambda k, decision: steps.update(1)
-
-    return bar
+    return lambda simulator: step_bar(max_steps, f"{simulator:>8}")
 
 
 def parse_simulators(text: str) -> tuple[str, ...]:

@@ -43,7 +43,8 @@ def run_command(args: argparse.Namespace) -> int:
     found = []
     print(f"{'preset':<14} {'tau_v [s]':>9} {'T_v [s]':>8} {'K_v':>7} {'rms v [m/s]':>11} {'tau_phi [s]':>11} "
           f"{'T_phi [s]':>9} {'K_phi':>7} {'rms phi [deg]':>13}")
-    for name in tqdm(args.preset, desc="identify", unit="preset", leave=False, disable=args.no_progress):
+    quiet = True if args.no_progress else None  # None: a bar only on a terminal
+    for name in tqdm(args.preset, desc="identify", unit="preset", leave=False, disable=quiet):
         item = identify(name, args.timestep)
         found.append(item)
         tqdm.write(f"{name:<14} {item.speed_lag:>9.4f} {item.speed_delay:>8.3f} {item.speed_gain:>7.4f} "

@@ -71,7 +71,8 @@ def run_command(args) -> int:
             twin = Twin(scenario, params, run_params).run(on_step=tick)
     rows = []
     settings = [(a, r) for r in rates for a in accelerations]
-    for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=args.no_progress):
+    quiet = True if args.no_progress else None  # None: a bar only on a terminal
+    for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=quiet):
         physics = PhysicsParams(timestep=args.timestep, acceleration=acceleration, steering_rate=rate)
         result = compare.compare(scenario, params, run_params, physics, context_hav=None, twin=twin,
                                  simulators=simulators, progress=bars)

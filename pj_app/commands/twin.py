@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from pj_app.commands import check_output_file, default
+from pj_app.commands import check_output_file, default, step_bar
 from pj_core.run import RunParams
 
 
@@ -66,11 +66,8 @@ def run_command(args) -> int:
                     arrival_heading=math.radians(args.arrival_heading))
     if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
-    from tqdm import tqdm
-
-    with tqdm(total=run.max_steps, desc="twin", unit="step", leave=False, disable=args.no_progress) as steps:
-        result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None,
-                                                 on_step=lambda k, decision: steps.update(1))
+    with step_bar(run.max_steps, "twin", disable=args.no_progress) as tick:
+        result = Twin(scenario, params, run).run(context_hav=args.context_hav if args.rrd else None, on_step=tick)
     if args.trace:
         import pandas as pd
 
