@@ -27,6 +27,12 @@ _EXPORTS = {
     "RunResult": "pj_core.run",
     "Twin": "pj_core.twin",
     "ActuatedTwin": "pj_core.actuated_twin",
+    "Command": "pj_core.protocol",
+    "ControlContext": "pj_core.protocol",
+    "Controller": "pj_core.protocol",
+    "ControllerSpec": "pj_core.protocol",
+    "load_controller": "pj_core.protocol",
+    "PathFollowing": "pj_core.reference",
 }
 """Exported name -> "module" or "module:attribute" of this package."""
 

@@ -51,12 +51,14 @@ def run_command(args) -> int:
     from tqdm import tqdm
 
     from pj_app import scenarios
+    from pj_app.commands import controller_spec
     from pj_app.commands.compare import check_writable, parse_simulators, progress_bars
     from pj_core.params import load_preset
     from pj_core.twin import Twin
     from pj_mujoco import compare
     from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
+    controller = controller_spec(args)
     simulators = parse_simulators(args.simulators)
     accelerations = _values(args.accel, "--accel")
     rates = [None] if args.steer_rate is None else [math.radians(v) for v in _values(args.steer_rate, "--steer-rate")]
@@ -68,14 +70,14 @@ def run_command(args) -> int:
     twin = None
     if "twin" in simulators:
         with bars("twin") if bars else contextlib.nullcontext(None) as tick:
-            twin = Twin(scenario, params, run_params).run(on_step=tick)
+            twin = Twin(scenario, params, run_params, controller=controller).run(on_step=tick)
     rows = []
     settings = [(a, r) for r in rates for a in accelerations]
     quiet = True if args.no_progress else None  # None: a bar only on a terminal
     for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=quiet):
         physics = PhysicsParams(timestep=args.timestep, acceleration=acceleration, steering_rate=rate)
         result = compare.compare(scenario, params, run_params, physics, context_hav=None, twin=twin,
-                                 simulators=simulators, progress=bars)
+                                 simulators=simulators, progress=bars, controller=controller)
         row = result.run_summary()
         row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
         row["physics_error"] = result.physics_error
