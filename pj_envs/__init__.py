@@ -7,10 +7,37 @@
     render.py     rgb_array frames: MuJoCo's renderer (physics), a top view (twins)
 
 pj_envs imports pj_core, pj_mujoco, gymnasium, pettingzoo and numpy; never pj_studies or the application.
-Importing the package registers `pj/BaggageTrain-v0` with gymnasium: the one import a package __init__ of this
-project makes (ARCHITECTURE.md); the entry point is a string, so the environment's module loads on gym.make.
+Importing the package registers `pj/BaggageTrain-v0` with gymnasium: the one import of another library a package
+__init__ of this project makes (ARCHITECTURE.md); the entry point is a string, so the environment's module loads
+on gym.make. The exported names (`from pj_envs import BaggageFleetEnv`) are imported on first use, as in every
+package of the project; a name is never a module's name.
 """
+
+import importlib
 
 import gymnasium
 
 gymnasium.register(id="pj/BaggageTrain-v0", entry_point="pj_envs.train:BaggageTrainEnv")
+
+_EXPORTS = {
+    "BaggageTrainEnv": "pj_envs.train",
+    "BaggageFleetEnv": "pj_envs.fleet",
+    "random_fleet": "pj_envs.scenarios",
+}
+"""Exported name -> "module" or "module:attribute" of this package."""
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    """Import an exported name's module on first use (PEP 562) and keep the name here."""
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    module, _, attribute = _EXPORTS[name].partition(":")
+    value = getattr(importlib.import_module(module), attribute or name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})

@@ -284,7 +284,7 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
             on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
-            controller: ControllerSpec | None = None) -> Comparison:
+            controller: ControllerSpec | None = None, on_scene=None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
@@ -293,6 +293,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
     controller: None = PreventJack with `params`, or a controller by import path (`pj_core.protocol`), the same
     in every simulator.
+    on_scene(scene): called with the `PhysicsScene` before it runs (a video attaches to its model and data).
     """
     unknown = [s for s in simulators if s not in SIMULATORS]
     if unknown or len(set(simulators)) < 2:
@@ -321,8 +322,10 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
                     context_hav=context_hav, on_step=step)
             else:
                 try:
-                    runs[name] = PhysicsScene(scenario, params, run, physics, controller=controller).run(
-                        context_hav=context_hav, on_step=step)
+                    scene = PhysicsScene(scenario, params, run, physics, controller=controller)
+                    if on_scene is not None:
+                        on_scene(scene)
+                    runs[name] = scene.run(context_hav=context_hav, on_step=step)
                 except PhysicsDiverged as diverged:
                     runs[name], errors[name] = diverged.partial, str(diverged)
     outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}

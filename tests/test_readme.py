@@ -1,4 +1,5 @@
-"""The README's examples run as written: its sections on your own controller and on the environments.
+"""The README's examples run as written: its sections on your own controller, on the environments and on the
+Python API (whose printed output the README shows and this checks).
 
 Every ```python block of those sections is executed in a fresh namespace (in a temporary folder); the `pj twin`
 line of the controller section runs through the command line. (`pj compare` lines take minutes of physics:
@@ -7,6 +8,8 @@ tests/test_protocol.py covers the controller option of every command.)
 
 from __future__ import annotations
 
+import contextlib
+import io
 import re
 import shlex
 from pathlib import Path
@@ -51,3 +54,20 @@ def test_the_readmes_pj_twin_line_with_the_reference_controller_runs(capsys):
     assert lines
     assert main(shlex.split(lines[0])[1:]) == 0
     assert "outcome   success" in capsys.readouterr().out
+
+
+def test_the_readme_api_block_runs_and_prints_the_outcomes_it_shows():
+    (code,), (shown,) = blocks("## Python API", "python"), blocks("## Python API", "text")
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        exec(compile(code, "README.md ## Python API", "exec"), {"__name__": "__readme__"})
+    lines, expected = printed.getvalue().splitlines(), shown.splitlines()
+    assert lines[0] == expected[0]  # the outcomes, exactly
+    assert lines[1].split() == expected[1].split()  # the table's columns
+    # Per HAV and pair: name, pair, split step and agreement exactly; the distance as shown (6 digits), to 1 mm,
+    # the last bits of MuJoCo may differ across CPUs (tests/test_physics_regression.py).
+    assert len(lines) == len(expected)
+    for line, want in zip(lines[2:], expected[2:], strict=True):
+        got, pinned = line.split(), want.split()
+        assert got[:3] + got[4:] == pinned[:3] + pinned[4:]
+        assert abs(float(got[3]) - float(pinned[3])) < 1e-3

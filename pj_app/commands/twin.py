@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from pj_app.commands import add_controller_arguments, check_output_file, controller_spec, default
+from pj_app.commands import add_controller_arguments, check_output_file, controller_spec, default, step_bar
 from pj_core.run import RunParams
 
 
@@ -39,6 +39,7 @@ def register(subparsers) -> None:
     out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
     out.add_argument("--rrd", metavar="FILE.rrd", help="write a Rerun recording of the run")
     out.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps go to the recording")
+    out.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(run=run_command)
 
 
@@ -67,7 +68,9 @@ def run_command(args) -> int:
                     arrival_heading=math.radians(args.arrival_heading))
     if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
-    result = Twin(scenario, params, run, controller=controller).run(context_hav=args.context_hav if args.rrd else None)
+    with step_bar(run.max_steps, "twin", disable=args.no_progress) as tick:
+        result = Twin(scenario, params, run, controller=controller).run(
+            context_hav=args.context_hav if args.rrd else None, on_step=tick)
     if args.trace:
         import pandas as pd
 
