@@ -21,8 +21,12 @@ from pj_core.checks import strict_json
 from pj_mujoco.compare import Comparison
 
 
-def write_comparison(comparison: Comparison, out: Path, recording: bool = True) -> dict[str, Path]:
-    """summary.parquet, havs.parquet, {sim}_trace.parquet per simulator, run.json and recording.rrd in `out`."""
+def write_comparison(comparison: Comparison, out: Path, recording: bool = True,
+                     recording_options: dict | None = None) -> dict[str, Path]:
+    """summary.parquet, havs.parquet, {sim}_trace.parquet per simulator, run.json and recording.rrd in `out`.
+
+    recording_options: keyword arguments of `pj_app.recording.write_comparison_recording` (follow, limit, viewer).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     paths = {"summary": out / "summary.parquet", "havs": out / "havs.parquet"}
@@ -50,5 +54,5 @@ def write_comparison(comparison: Comparison, out: Path, recording: bool = True) 
         from pj_app.recording import write_comparison_recording
 
         paths["recording"] = out / "recording.rrd"
-        write_comparison_recording(paths["recording"], comparison)
+        write_comparison_recording(paths["recording"], comparison, **(recording_options or {}))
     return paths

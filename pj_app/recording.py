@@ -1,27 +1,63 @@
-"""Rerun recordings of twin and physics runs: both simulators side by side, logged after the run in columns.
+"""Rerun recordings of twin and physics runs: every simulator overlaid and side by side, logged after the run.
 
-The simulators produce traces (pj_core.twin's trace format: one row per control step and HAV); this module
+The simulators produce traces (pj_core.run's trace format: one row per control step and HAV); this module
 only reads them, logs static geometry once and everything that changes with `send_columns`, one call per
-entity, and declares the blueprint once (STYLE 6). Entity paths mirror the scene; `<sim>` is the simulator
-("twin" or "physics"), `v<i>` the HAV, `segment<j>` its kinematic segment (0 = truck, j = trailer j, the
-same numbering as the trace's `theta_<j>` columns and pj_mujoco.mjcf's `VehicleNames.segment_body`):
+entity and component (STYLE 6), and declares the blueprint once. `<sim>` is the simulator ("twin",
+"actuated", "physics"), `v<i>` the HAV (its scenario name, e.g. tug-a, is its label), `segment<j>` its
+kinematic segment (0 = truck/tractor, j = trailer j: the trace's `theta_<j>`, pj_mujoco.mjcf's
+`VehicleNames.segment_body`):
 
-    world/bounds                          static LineStrips2D  the torus square (torus worlds only)
-    world/goals/v<i>                      static Arrows2D      goal poses, labelled "v<i> g<k>"
-    world/<sim>/v<i>/segment<j>           LineStrips2D         outline of segment j from axle j to axle j+1
-                                                               (a rectangle `width` wide), every step
+    world                                 static Transform3D   mirror y (Rerun's 2D views draw y down; the
+                                                               scene's y points up)
+    world/grid, world/scale, world/bounds static LineStrips2D  10 m grid and a 10 m scale bar over the scene;
+                                                               the torus square (torus worlds only)
+    world/goals/v<i>                      static Arrows2D      goal poses, labelled "<name> g<k>"
+    world/<sim>/v<i>/segment<j>           Transform3D          the segment's frame: origin at its rear axle
+                                                               (axle j+1), x along Θ_j; every step
+                                          static LineStrips2D  its outline in that frame, to its real width
+                                                               (`vehicle_shapes`: tractor body, thin drawbar,
+                                                               cart bed; a paper truck/trailer 2.5 m wide)
+    world/<sim>/v<i>/segment<j>/wheels    static LineStrips2D  its wheels (a line as long as the tyre's
+                                                               diameter, as thick as its width)
+    world/<sim>/v<i>/segment0/heading     static Arrows2D      the heading arrow ahead of the tractor
     world/<sim>/v<i>/path/driven          LineStrips2D         the rear axle's step-to-step increment; the
                                                                blueprint shows all of them up to the cursor
     world/<sim>/v<i>/path/planned         LineStrips2D         each Dubins path at the step it was planned
-    context/<sim>/v<i>/filtered           Image (RGB)          merged filtered interest C_F over (v, φ),
+    world/<sim>/footprints/v<i>           Transform3D          at the rear axle (and mirrored, see below)
+                                          static LineStrips2D  the footprint circle of radius d_i (eq. 5);
+                                                               red while it overlaps another's (a collision)
+    world/<sim>/footprints/v<i>/name      static Points2D      the scenario name above the circle
+    world/<sim>/chains/v<i>               LineStrips2D         the polygonal chain through the axles (eq. 6)
+    context/<sim>/v<i>/map                Image (RGB)          merged filtered interest C_F over (v, φ),
                                                                blocked cells red; rows = speeds (fastest at
                                                                the top), columns = steerings (left turn left)
-    divergence/v<i>/<column>              Scalars              per pair (e.g. twin-physics), one series per column
-                                                               (position_error_m, heading_error_deg, ...)
-    events/<sim>                          TextLog              "v<i> replan", "v<i> jackknife (with v<h>)", ...
+    context/<sim>/v<i>/axes               static Points2D      axis labels and legend of the map
+    context/<sim>/v<i>/action             Points2D             the executed action (v, φ) on the map
+    signals/v<i>/speed/<sim>              Scalars              v command and actual [m/s]
+    signals/v<i>/steering/<sim>           Scalars              φ command and actual [deg]
+    signals/v<i>/articulation/<sim>       Scalars              δ_j per joint [deg]
+    signals/v<i>/articulation/limit       Scalars              ±δ^max, the jackknife limit [deg]
+    signals/v<i>/events/<sim>/safety      Scalars (points)     jackknife and collision onsets of this HAV
+    signals/v<i>/events/<sim>/outcome     Scalars (points)     its arrivals and the end of the run
+    divergence/v<i>/<measure>/<pair>      Scalars              per pair (e.g. twin-physics) and measure
+                                                               (position_error_m, heading_error_deg)
+    divergence/v<i>/split/<pair>          Scalars (points)     the pair's first differing decision
+    events/<sim>                          TextLog              "v0 tug-a collision (with v2 tug-c)", …,
+                                                               "outcome deadlock after 869 steps"
+    events/comparison                     TextLog              first differing decision per HAV and pair
 
-Timelines: `step` (sequence, the control step) and `sim_time` (duration, step · dt in s); every temporal
-row carries both.
+The footprint and chain layers have their own subtrees (`world/<sim>/footprints`, `world/<sim>/chains`) so
+that one click in the viewer's blueprint panel hides all of a simulator's footprints or chains.
+
+"Actual" speed and steering come from the state, not from the actuators: over each control step, the arc
+length of the rear axle's chord (s = c·(ΔΘ₀/2)/sin(ΔΘ₀/2), exact for a circular arc) divided by Δt, and
+φ = atan(l0·ΔΘ₀/s) (eq. 1 solved for φ). For the ideal twin they equal the command; for the actuated twin
+and MuJoCo they show the ramps, lags and slip.
+
+Frames: the world's y is mirrored once at `world`; a footprint frame carries the mirror again, so that a
+view whose origin is a footprint (the blueprint's "follow" view, which moves with one HAV without turning)
+shows y up too. Timelines: `step` (sequence, the control step) and `sim_time` (duration, step · dt in s);
+every temporal row carries both.
 
 Positions are the trace's: on a torus the rear axle is wrapped into [0, size)², so a driven path would
 jump across the square at the seam; its increments that cross the seam are left out, and planned paths
@@ -29,17 +65,20 @@ are wrapped and split there (`split_at_seam`). A vehicle is drawn from its wrapp
 seam it pokes out of the square instead of reappearing on the far side.
 
 Entry points: `log_run` (one simulator's run), `log_divergence`, `blueprint`, `write_recording` (a whole
-.rrd with its default blueprint), `write_twin_recording` (a pj_core.twin.RunResult alone) and
-`write_comparison_recording` (a pj_mujoco.compare.Comparison: both runs and their divergence). The pure
-helpers `segment_strips`, `split_at_seam`, `driven_increments` and `context_image` build the arrays
-that are logged.
+.rrd with its default blueprint, and optionally a live viewer: `Viewer`), `write_twin_recording` (a
+pj_core.run.RunResult alone) and `write_comparison_recording` (a pj_mujoco.compare.Comparison). The pure
+helpers `segment_frames`, `vehicle_shapes`, `actual_motion`, `overlap_intervals`, `split_at_seam`,
+`driven_increments` and `context_image` build the arrays that are logged.
 """
 
 from __future__ import annotations
 
 import hashlib
+import math
+import re
 import uuid
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -47,25 +86,35 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from pj_core.vehicle import axle_positions
+from pj_core.params import JackknifeParams
+from pj_core.vehicle import HAVGeometry, axle_positions, wrap_angle
 from pj_core.world import World
 
-SIM_COLOURS: dict[str, tuple[int, int, int]] = {"twin": (66, 133, 244), "actuated": (40, 160, 90),
+SIM_COLOURS: dict[str, tuple[int, int, int]] = {"twin": (66, 133, 244), "actuated": (40, 170, 90),
                                                  "physics": (234, 120, 20)}
 """Default colour per simulator (RGB); any other simulator name gets OTHER_COLOUR."""
-OTHER_COLOUR = (120, 170, 60)
-GOAL_COLOUR = (90, 90, 90)
+OTHER_COLOUR = (170, 110, 200)
+GOAL_COLOUR = (150, 150, 150)
 BLOCKED_COLOUR = (210, 40, 40)
+COLLISION_COLOUR = (235, 30, 30)
+WHEEL_COLOUR = (40, 40, 40)
+GRID_COLOUR = (60, 60, 60)
+LIMIT_COLOUR = (220, 50, 50)
 
-SEGMENT_WIDTH = 2.0
-"""Width [m] of the drawn segment outlines; 0 draws one line from axle to axle."""
-LINE_RADIUS = 0.12
+LINE_RADIUS = 0.08
 """Radius [m] of outline and path lines (scene units)."""
 GOAL_ARROW = 4.0
 """Length [m] of the goal heading arrows."""
+GRID_SPACING = 10.0
+"""[m] between grid lines, and the length of the scale bar."""
+CIRCLE_POINTS = 73
+"""Points of a drawn footprint circle (72 chords)."""
 
+_SAFETY_EVENTS = ("jackknife", "collision", "chain_collision")
 _ERROR_EVENTS = ("jackknife", "collision", "chain_collision", "unstable")
 _RESERVED = ("t", "hav", "step")
+_MIRROR_Y = (1.0, -1.0, 1.0)
+PLANE = World()
 
 
 # --------------------------------------------------------------------------------------------- paths
@@ -87,16 +136,34 @@ def planned_path(sim: str, hav: int) -> str:
     return f"{vehicle_path(sim, hav)}/path/planned"
 
 
+def footprint_path(sim: str, hav: int) -> str:
+    return f"world/{sim}/footprints/v{hav}"
+
+
+def chain_path(sim: str, hav: int) -> str:
+    return f"world/{sim}/chains/v{hav}"
+
+
 def goals_path(hav: int) -> str:
     return f"world/goals/v{hav}"
 
 
 def context_path(sim: str, hav: int) -> str:
-    return f"context/{sim}/v{hav}/filtered"
+    return f"context/{sim}/v{hav}"
 
 
-def divergence_path(hav: int, column: str) -> str:
-    return f"divergence/v{hav}/{column}"
+def signal_path(hav: int, signal: str, sim: str) -> str:
+    """signal: "speed", "steering" or "articulation"."""
+    return f"signals/v{hav}/{signal}/{sim}"
+
+
+def marker_path(hav: int, sim: str, kind: str) -> str:
+    """kind: "safety" or "outcome"."""
+    return f"signals/v{hav}/events/{sim}/{kind}"
+
+
+def divergence_path(hav: int, measure: str, pair: str) -> str:
+    return f"divergence/v{hav}/{measure}/{pair}" if pair else f"divergence/v{hav}/{measure}"
 
 
 def events_path(sim: str) -> str:
@@ -104,17 +171,25 @@ def events_path(sim: str) -> str:
 
 
 def expected_entity_paths(
-    sim: str, lengths: Sequence[Sequence[float]], *, planned: Iterable[int] = (), context_hav: int | None = None
+    sim: str, lengths: Sequence[Sequence[float]], *, planned: Iterable[int] = (), context_havs: Iterable[int] = (),
+    events: bool = True, safety_havs: Iterable[int] = (),
 ) -> set[str]:
-    """The temporal entity paths `log_run` writes for one simulator with events, planned paths for the
-    HAVs in `planned` and context maps of `context_hav` (goals and bounds are static, not included)."""
-    out = {events_path(sim)}
+    """The temporal entity paths `log_run` writes for one simulator: vehicles, footprints, chains, driven
+    paths and signals of every HAV, planned paths of the HAVs in `planned`, context maps of `context_havs`,
+    safety markers of `safety_havs`, the event log and outcome markers when `events` (static-only entities
+    such as goals, grid, wheels and labels are not included)."""
+    out = {events_path(sim)} if events else set()
     for i, hav_lengths in enumerate(lengths):
         out |= {segment_path(sim, i, j) for j in range(len(hav_lengths))}
-        out.add(driven_path(sim, i))
+        out |= {driven_path(sim, i), footprint_path(sim, i), chain_path(sim, i)}
+        out |= {signal_path(i, name, sim) for name in ("speed", "steering", "articulation")}
+        out.add(f"signals/v{i}/articulation/limit")
+        if events:
+            out.add(marker_path(i, sim, "outcome"))
+    out |= {marker_path(int(i), sim, "safety") for i in safety_havs}
     out |= {planned_path(sim, int(i)) for i in planned}
-    if context_hav is not None:
-        out.add(context_path(sim, context_hav))
+    for i in context_havs:
+        out |= {f"{context_path(sim, int(i))}/map", f"{context_path(sim, int(i))}/action"}
     return out
 
 
@@ -143,28 +218,80 @@ def hav_rows(columns: Mapping[str, np.ndarray], hav: int) -> np.ndarray:
     return rows[np.argsort(np.asarray(columns["step"])[rows], kind="stable")]
 
 
-def segment_strips(columns: Mapping[str, np.ndarray], hav: int, lengths: Sequence[float], width: float = SEGMENT_WIDTH):
-    """Per-step outlines of one HAV's segments: (T, N+1, P, 2) [m], in step order.
-
-    Segment j runs from axle j to axle j+1 of pj_core.vehicle.axle_positions (segment 0 = the truck from
-    its front to its rear axle). width > 0: a closed rectangle of that width around the axle-to-axle line
-    (P = 5); width 0: the axle-to-axle line itself (P = 2). Rows with a non-finite position or heading are
-    left out; the returned `rows` index the trace.
-    returns (strips, rows)
-    """
-    n = len(lengths)
+def _state(columns: Mapping[str, np.ndarray], hav: int, n_segments: int):
+    """(rows, rear (T, 2), headings (T, N+1)) of one HAV's finite rows, in step order."""
     rows = hav_rows(columns, hav)
     rear = np.stack([columns["x"][rows], columns["y"][rows]], axis=-1).astype(float)
-    headings = np.stack([np.asarray(columns[f"theta_{j}"], dtype=float)[rows] for j in range(n)], axis=-1)
+    headings = np.stack([np.asarray(columns[f"theta_{j}"], dtype=float)[rows] for j in range(n_segments)], axis=-1)
     finite = np.isfinite(rear).all(axis=-1) & np.isfinite(headings).all(axis=-1)
-    rows, rear, headings = rows[finite], rear[finite], headings[finite]
+    return rows[finite], rear[finite], headings[finite]
+
+
+def segment_frames(columns: Mapping[str, np.ndarray], hav: int, lengths: Sequence[float]):
+    """Per-step frames of one HAV's segments: origin (T, N+1, 2) [m] = each segment's rear axle (axle j+1
+    of pj_core.vehicle.axle_positions), heading (T, N+1) [rad] = Θ_j. Rows with a non-finite position or
+    heading are left out; the returned `rows` index the trace.
+    returns (origin, heading, rows)
+    """
+    rows, rear, headings = _state(columns, hav, len(lengths))
     axles = axle_positions(rear, headings, lengths)  # (T, N+2, 2)
-    front, back = axles[:, :-1], axles[:, 1:]  # (T, N+1, 2): segment j from axle j to axle j+1
-    if width <= 0:
-        return np.stack([front, back], axis=-2), rows
-    side = 0.5 * width * np.stack([-np.sin(headings), np.cos(headings)], axis=-1)  # left normal (T, N+1, 2)
-    outline = np.stack([front + side, back + side, back - side, front - side, front + side], axis=-2)
-    return outline, rows
+    return axles[:, 1:], headings, rows
+
+
+def yaw_quaternions(heading) -> np.ndarray:
+    """(..., 4) rotations about z by `heading` [rad], in Rerun's x-y-z-w order (MuJoCo's is w-x-y-z)."""
+    heading = np.asarray(heading, dtype=float)
+    zero = np.zeros_like(heading)
+    return np.stack([zero, zero, np.sin(heading / 2), np.cos(heading / 2)], axis=-1)
+
+
+def chain_points(columns: Mapping[str, np.ndarray], hav: int, lengths: Sequence[float]):
+    """(T, N+2, 2) the polygonal chain through the axles (front axle first, eq. 6) and its trace rows."""
+    rows, rear, headings = _state(columns, hav, len(lengths))
+    return axle_positions(rear, headings, lengths), rows
+
+
+def actual_motion(columns: Mapping[str, np.ndarray], hav: int, l0: float, world: World = PLANE):
+    """(rows, speed [m/s], steering [rad]) actually driven over each control step, from the state alone.
+
+    Over the step from row k to k+1 the rear axle moves along a chord c and the truck turns by ΔΘ₀; for a
+    circular arc the arc length is s = c · (ΔΘ₀/2) / sin(ΔΘ₀/2), the speed s/Δt and the steering
+    φ = atan(l0 · ΔΘ₀ / s) (eq. 1). Where the truck stood (s < 1 mm) φ is NaN. The last row has no
+    next state: NaN. A step whose chord points backwards gets a negative speed.
+    """
+    rows, rear, headings = _state(columns, hav, 1)
+    n = len(rows)
+    speed, steering = np.full(n, np.nan), np.full(n, np.nan)
+    if n < 2:
+        return rows, speed, steering
+    dt = time_step(columns)
+    steps = np.asarray(columns["step"])[rows]
+    delta = world.displacement(rear[:-1], rear[1:])
+    chord = np.linalg.norm(delta, axis=-1)
+    turn = wrap_angle(np.diff(headings[:, 0]))
+    half = 0.5 * turn
+    factor = np.where(np.abs(half) > 1e-9, half / np.where(np.abs(half) > 1e-9, np.sin(half), 1.0), 1.0)
+    forward = np.sign(np.einsum("ij,ij->i", delta, np.stack([np.cos(headings[:-1, 0] + half),
+                                                              np.sin(headings[:-1, 0] + half)], axis=-1)))
+    arc = chord * factor * np.where(forward == 0, 1.0, forward)
+    elapsed = np.diff(steps) * dt
+    speed[:-1] = arc / elapsed
+    moving = np.abs(arc) > 1e-3
+    steering[:-1] = np.where(moving, np.arctan(l0 * turn / np.where(moving, arc, 1.0)), np.nan)
+    return rows, speed, steering
+
+
+def overlap_intervals(positions, radii, world: World = PLANE) -> np.ndarray:
+    """(T, H) bool: HAV i's footprint overlaps another's at step t (‖p_i − p_h‖ ≤ d_i + d_h, eq. 5).
+
+    positions: (T, H, 2) rear axles [m] (NaN: not present); radii: (H,) d_i [m].
+    """
+    positions = np.asarray(positions, dtype=float)
+    radii = np.asarray(radii, dtype=float)
+    distance = world.distance(positions[:, :, None, :], positions[:, None, :, :])  # (T, H, H)
+    touching = distance <= radii[:, None] + radii[None, :]
+    touching &= ~np.eye(len(radii), dtype=bool)
+    return touching.any(axis=-1)
 
 
 def seam_jumps(xy, world: World) -> np.ndarray:
@@ -226,20 +353,128 @@ def context_image(filtered, blocked, speeds=None, steerings=None) -> np.ndarray:
     return image
 
 
+def action_pixels(speed, steering, speeds, steerings) -> np.ndarray:
+    """(T, 2) image coordinates (column, row: pixel centres at +0.5) of actions (v, φ) on a `context_image`."""
+    speeds, steerings = np.asarray(speeds, dtype=float), np.asarray(steerings, dtype=float)
+    v_low, v_high = speeds.min(), speeds.max()
+    p_low, p_high = steerings.min(), steerings.max()
+    row = (v_high - np.asarray(speed, dtype=float)) / max(v_high - v_low, 1e-12) * (len(speeds) - 1)
+    column = (p_high - np.asarray(steering, dtype=float)) / max(p_high - p_low, 1e-12) * (len(steerings) - 1)
+    return np.stack([column + 0.5, row + 0.5], axis=-1)
+
+
 def event_level(event: str) -> str:
-    """TextLog level of an event: ERROR for jackknife/collisions, WARN for blocking, INFO otherwise."""
-    if any(word in event for word in _ERROR_EVENTS):
+    """TextLog level of an event: ERROR for jackknife/collisions, WARN for blocking and failed outcomes,
+    INFO otherwise."""
+    if any(word in event for word in _ERROR_EVENTS) or event.endswith("error"):
         return rr.TextLogLevel.ERROR
-    if "block" in event:
+    if "block" in event or "deadlock" in event or "livelock" in event:
         return rr.TextLogLevel.WARN
     return rr.TextLogLevel.INFO
 
 
-def event_text(event: Mapping[str, Any]) -> str:
-    text = f"v{int(event['hav'])} {event['event']}"
+def hav_label(hav: int, names: Sequence[str] | None = None) -> str:
+    """"v2 tug-c" (or "v2" without a name)."""
+    name = names[hav] if names is not None and hav < len(names) and names[hav] else ""
+    return f"v{hav} {name}" if name else f"v{hav}"
+
+
+def event_text(event: Mapping[str, Any], names: Sequence[str] | None = None) -> str:
+    text = f"{hav_label(int(event['hav']), names)} {event['event']}"
     if event.get("other") is not None:
-        text += f" (with v{int(event['other'])})"
+        text += f" (with {hav_label(int(event['other']), names)})"
     return text
+
+
+# ------------------------------------------------------------------------------------- vehicle shapes
+
+
+GENERIC_WIDTH = 2.5
+"""[m] width of a paper HAV's truck and trailers (no vehicle preset): a road vehicle's (EU limit 2.55 m)."""
+
+
+@dataclass(frozen=True)
+class SegmentShape:
+    """How one kinematic segment is drawn, in its frame: origin at its rear axle, x forward along Θ_j [m].
+
+    kind       "tractor", "drawbar", "cart" (a baggage-train preset) or "truck", "trailer" (a paper HAV)
+    outline    (P, 2) closed outline of the body, or the 2-point bar of a drawbar
+    radius     [m] line radius of the outline (a drawbar is thin)
+    wheels     (W, 2, 2) each wheel as a line along x, as long as the tyre's diameter
+    wheel_radius  [m] half the tyre width (the wheel lines' radius)
+    """
+
+    kind: str
+    outline: np.ndarray
+    radius: float
+    wheels: np.ndarray
+    wheel_radius: float
+
+
+def _box(x0: float, x1: float, width: float) -> np.ndarray:
+    h = 0.5 * width
+    return np.array([[x0, -h], [x1, -h], [x1, h], [x0, h], [x0, -h]])
+
+
+def _wheels(xs: Sequence[float], track: float, radius: float) -> np.ndarray:
+    return np.array([[[x - radius, side * track / 2], [x + radius, side * track / 2]] for x in xs for side in (-1, 1)])
+
+
+def vehicle_shapes(lengths: Sequence[float], preset: str | None = None) -> list[SegmentShape]:
+    """The drawing of every segment of a HAV with wheelbases `lengths` (SegmentShape, in segment frames).
+
+    preset: a pj_mujoco vehicle preset (e.g. "baggage-4cart") whose kinematic lengths equal `lengths`: its
+    real outline (tractor body_size and body_rear, cart bed centred between its axles, drawbars as bars,
+    wheels at the axles with their radius, width and track). Otherwise (a paper HAV) boxes GENERIC_WIDTH wide:
+    the truck from 0.5 m behind its rear axle to 1.2 m ahead of its front axle, each trailer from 0.5 m
+    behind its axle to 0.8 m before its hitch (at most a fifth of its length), with a bar to the hitch.
+    """
+    lengths = [float(v) for v in lengths]
+    spec = _preset_spec(preset, lengths)
+    if spec is None:
+        return _generic_shapes(lengths)
+    tractor = spec.tractor
+    length, width, _ = tractor.body_size
+    shapes = [SegmentShape("tractor", _box(-tractor.body_rear, length - tractor.body_rear, width), LINE_RADIUS,
+                           _wheels((0.0, tractor.wheelbase), tractor.track, tractor.wheel_radius),
+                           tractor.wheel_width / 2)]
+    for cart in spec.carts:
+        bar = np.array([[0.0, 0.0], [cart.drawbar_length, 0.0]])
+        shapes.append(SegmentShape("drawbar", bar, 0.05, _wheels((0.0,), cart.track, cart.wheel_radius),
+                                   cart.wheel_width / 2))
+        bed_length, bed_width, _ = cart.body_size
+        centre = cart.wheelbase / 2
+        shapes.append(SegmentShape("cart", _box(centre - bed_length / 2, centre + bed_length / 2, bed_width),
+                                   LINE_RADIUS, _wheels((0.0,), cart.track, cart.wheel_radius), cart.wheel_width / 2))
+    return shapes
+
+
+def _preset_spec(preset: str | None, lengths: Sequence[float]):
+    if not preset:
+        return None
+    from pj_mujoco.vehicle_spec import PRESETS, kinematic_lengths  # specs only: no MuJoCo import
+
+    spec = PRESETS.get(preset)
+    if spec is None or not np.allclose(kinematic_lengths(spec), lengths):
+        return None
+    return spec
+
+
+def _generic_shapes(lengths: Sequence[float]) -> list[SegmentShape]:
+    l0 = lengths[0]
+    wheel, track = 0.5, GENERIC_WIDTH - 0.4
+    shapes = [SegmentShape("truck", _box(-0.5, l0 + 1.2, GENERIC_WIDTH), LINE_RADIUS, _wheels((0.0, l0), track, wheel),
+                           0.15)]
+    for length in lengths[1:]:
+        front = length - min(0.8, 0.2 * length)
+        outline = np.concatenate([_box(-0.5, front, GENERIC_WIDTH), [[front, 0.0], [length, 0.0]]])
+        shapes.append(SegmentShape("trailer", outline, LINE_RADIUS, _wheels((0.0,), track, wheel), 0.15))
+    return shapes
+
+
+def circle(radius: float, n: int = CIRCLE_POINTS) -> np.ndarray:
+    angle = np.linspace(0.0, 2 * np.pi, n)
+    return radius * np.stack([np.cos(angle), np.sin(angle)], axis=-1)
 
 
 # -------------------------------------------------------------------------------------------- logging
@@ -256,21 +491,64 @@ def _colour(sim: str, colour) -> tuple[int, ...]:
     return SIM_COLOURS.get(sim, OTHER_COLOUR)
 
 
-def _lighter(colour, amount: float = 0.5) -> tuple[int, ...]:
+def _shade(colour, amount: float) -> tuple[int, ...]:
+    """amount > 0 toward white, < 0 toward black."""
     rgb = np.asarray(colour[:3], dtype=float)
-    return tuple(int(c) for c in rgb + (255.0 - rgb) * amount)
+    target = 255.0 if amount > 0 else 0.0
+    return tuple(int(c) for c in rgb + (target - rgb) * abs(amount))
 
 
 def _map_list(maps) -> list[Mapping[str, Any]]:
+    """Context maps as a list of one-HAV dicts; a fleet dict ("fleet_filtered") becomes one dict per HAV."""
     if maps is None:
         return []
     if isinstance(maps, Mapping):
+        if "fleet_filtered" in maps:
+            fleet_f, fleet_b = np.asarray(maps["fleet_filtered"]), np.asarray(maps["fleet_blocked"])
+            common = {k: maps[k] for k in ("steps", "speeds", "steerings")}
+            return [{**common, "hav": i, "filtered": fleet_f[:, i], "blocked": fleet_b[:, i]}
+                    for i in range(fleet_f.shape[1])]
         return [maps]
-    return list(maps)
+    return [m for item in maps for m in _map_list(item)]
 
 
-def log_static_world(rec: rr.RecordingStream, world: World, goals: Sequence[Sequence[Sequence[float]]]) -> None:
-    """The torus square (if any) and every HAV's goal poses, once."""
+def _scene_box(runs: Sequence[Mapping[str, Any]]):
+    """((x0, x1), (y0, y1)) [m] around every position and goal of the runs (the torus square on a torus)."""
+    world = runs[0]["world"]
+    if world.is_torus:
+        return (0.0, float(world.size)), (0.0, float(world.size))
+    xs, ys = [], []
+    for run in runs:
+        columns = trace_columns(run["trace"])
+        xs.append(np.asarray(columns["x"], dtype=float))
+        ys.append(np.asarray(columns["y"], dtype=float))
+        for hav_goals in run["goals"]:
+            poses = np.asarray(hav_goals, dtype=float).reshape(-1, 3)
+            xs.append(poses[:, 0])
+            ys.append(poses[:, 1])
+    x, y = np.concatenate(xs), np.concatenate(ys)
+    x, y = x[np.isfinite(x)], y[np.isfinite(y)]
+    if len(x) == 0 or len(y) == 0:
+        return None
+    margin = 0.05 * max(np.ptp(x), np.ptp(y)) + 10.0
+    return (float(x.min() - margin), float(x.max() + margin)), (float(y.min() - margin), float(y.max() + margin))
+
+
+def log_static_world(rec: rr.RecordingStream, world: World, goals: Sequence[Sequence[Sequence[float]]],
+                     box=None, names: Sequence[str] | None = None) -> None:
+    """The y mirror, the grid and scale bar over `box`, the torus square (if any) and every goal pose, once."""
+    rec.log("world", rr.Transform3D(scale=_MIRROR_Y), static=True)
+    if box is not None:
+        (x0, x1), (y0, y1) = box
+        gx = np.arange(math.floor(x0 / GRID_SPACING), math.ceil(x1 / GRID_SPACING) + 1) * GRID_SPACING
+        gy = np.arange(math.floor(y0 / GRID_SPACING), math.ceil(y1 / GRID_SPACING) + 1) * GRID_SPACING
+        lines = [[[x, gy[0]], [x, gy[-1]]] for x in gx] + [[[gx[0], y], [gx[-1], y]] for y in gy]
+        rec.log("world/grid", rr.LineStrips2D(lines, colors=[GRID_COLOUR], radii=[0.03], draw_order=-10.0),
+                static=True)
+        corner = np.array([gx[0] + GRID_SPACING, gy[0] + GRID_SPACING])
+        rec.log("world/scale", rr.LineStrips2D([[corner, corner + (GRID_SPACING, 0.0)]], colors=[(230, 230, 230)],
+                                               radii=[0.25], labels=[f"{GRID_SPACING:g} m"], show_labels=True),
+                static=True)
     if world.is_torus:
         s = float(world.size)
         square = np.array([[0.0, 0.0], [s, 0.0], [s, s], [0.0, s], [0.0, 0.0]])
@@ -282,13 +560,8 @@ def log_static_world(rec: rr.RecordingStream, world: World, goals: Sequence[Sequ
         vectors = GOAL_ARROW * np.stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])], axis=-1)
         rec.log(
             goals_path(i),
-            rr.Arrows2D(
-                origins=poses[:, :2],
-                vectors=vectors,
-                colors=[GOAL_COLOUR],
-                radii=[LINE_RADIUS * 2],
-                labels=[f"v{i} g{k}" for k in range(len(poses))],
-            ),
+            rr.Arrows2D(origins=poses[:, :2], vectors=vectors, colors=[GOAL_COLOUR], radii=[LINE_RADIUS * 2],
+                        labels=[f"{hav_label(i, names)} g{k}" for k in range(len(poses))]),
             static=True,
         )
 
@@ -304,48 +577,178 @@ def log_run(
     paths: Iterable[Mapping[str, Any]] = (),
     maps=None,
     colour=None,
-    width: float = SEGMENT_WIDTH,
+    names: Sequence[str] | None = None,
+    presets: Sequence[str | None] | None = None,
+    summary: Mapping[str, Any] | None = None,
+    limit: float | None = None,
+    error: str | None = None,
 ) -> None:
     """Log one simulator's run: static geometry once, then every per-step entity with one send_columns.
 
-    sim: "twin" or "physics" (any name works; it becomes the `<sim>` of the entity paths); trace: the
-    trace columns (dict or DataFrame); lengths: per HAV (l0, ..., lN) [m]; goals: per HAV its (x, y,
-    heading) goal poses; world: pj_core.world.World; events: {"step", "hav", "event", optional "other"};
-    paths: {"step", "hav", "xy": (M, 2)} planned paths; maps: one context-map dict {"hav", "steps",
-    "speeds", "steerings", "filtered", "blocked"} (or a list of them); colour: RGB for this simulator
-    (default SIM_COLOURS[sim]); width: segment outline width [m].
+    sim: "twin", "actuated", "physics" (any name works; it becomes the `<sim>` of the entity paths);
+    trace: the trace columns (dict or DataFrame); lengths: per HAV (l0, ..., lN) [m]; goals: per HAV its
+    (x, y, heading) goal poses; world: pj_core.world.World; events: {"step", "hav", "event", optional
+    "other"}; paths: {"step", "hav", "xy": (M, 2)} planned paths; maps: context maps (one HAV's dict
+    {"hav", "steps", "speeds", "steerings", "filtered", "blocked"}, a list of them, or a fleet dict with
+    "fleet_filtered"/"fleet_blocked" (T, H, n_v, n_φ)); colour: RGB (default SIM_COLOURS[sim]); names,
+    presets: per HAV its scenario name and vehicle preset; summary: the run's summary (its outcome and
+    steps become the closing event); limit: δ^max [rad] drawn on the articulation plots (default
+    JackknifeParams().limit); error: why the run stopped early (a physics blow-up), the outcome then.
     """
     columns = trace_columns(trace)
     dt = time_step(columns)
     rgb = _colour(sim, colour)
-    log_static_world(rec, world, goals)
+    limit = JackknifeParams().limit if limit is None else float(limit)
+    presets = presets or [None] * len(lengths)
+    events = sorted(events, key=lambda event: int(event["step"]))
+    radii = [HAVGeometry(tuple(hav_lengths)).collision_radius for hav_lengths in lengths]
 
+    positions = _fleet_positions(columns, len(lengths))  # (T, H, 2), T = steps in the trace
+    overlapping = overlap_intervals(positions, radii, world)
     for i, hav_lengths in enumerate(lengths):
-        strips, rows = segment_strips(columns, i, hav_lengths, width)
-        if len(rows) == 0:
-            continue
-        indexes = _indexes(columns["step"][rows], dt)
-        for j in range(len(hav_lengths)):
-            path = segment_path(sim, i, j)
-            static = {"colors": [rgb], "radii": [LINE_RADIUS]}
-            if j == 0:
-                static["labels"] = [f"v{i}"]
-            rec.log(path, rr.LineStrips2D.from_fields(**static), static=True)
-            rec.send_columns(path, indexes=indexes, columns=rr.LineStrips2D.columns(strips=strips[:, j]))
+        _log_vehicle(rec, sim, i, columns, hav_lengths, presets[i], rgb, dt, world, names)
+        _log_footprint(rec, sim, i, columns, radii[i], overlapping[:, i], rgb, dt, names)
+        _log_signals(rec, sim, i, columns, hav_lengths, dt, world, limit, rgb, names)
+        _log_markers(rec, sim, i, events, summary, rgb, dt, error)
 
-        xy = np.stack([columns["x"][rows], columns["y"][rows]], axis=-1).astype(float)
-        pieces, keep = driven_increments(xy, world)
-        rec.log(driven_path(sim, i), rr.LineStrips2D.from_fields(colors=[rgb], radii=[LINE_RADIUS]), static=True)
-        rec.send_columns(
-            driven_path(sim, i),
-            indexes=_indexes(columns["step"][rows][keep], dt),
-            columns=rr.LineStrips2D.columns(strips=pieces),
-        )
-
-    _log_planned_paths(rec, sim, paths, world, dt, _lighter(rgb))
+    _log_planned_paths(rec, sim, paths, world, dt, _shade(rgb, 0.5))
     for context in _map_list(maps):
-        log_context_maps(rec, sim, context, dt)
-    log_events(rec, sim, events, dt)
+        log_context_maps(rec, sim, context, dt, columns)
+    log_events(rec, sim, events, dt, names, summary, error)
+
+
+def _fleet_positions(columns: Mapping[str, np.ndarray], n_havs: int) -> np.ndarray:
+    steps = np.asarray(columns["step"], dtype=np.int64)
+    positions = np.full((int(steps.max()) + 1 if len(steps) else 0, n_havs, 2), np.nan)
+    hav = np.asarray(columns["hav"], dtype=np.int64)
+    inside = hav < n_havs
+    positions[steps[inside], hav[inside]] = np.stack([columns["x"], columns["y"]], axis=-1)[inside]
+    return positions
+
+
+def _log_vehicle(rec, sim, i, columns, hav_lengths, preset, rgb, dt, world, names) -> None:
+    origin, heading, rows = segment_frames(columns, i, hav_lengths)
+    if len(rows) == 0:
+        return
+    indexes = _indexes(columns["step"][rows], dt)
+    shapes = vehicle_shapes(hav_lengths, preset)
+    tones = {"tractor": rgb, "truck": rgb, "cart": _shade(rgb, 0.45), "trailer": _shade(rgb, 0.45),
+             "drawbar": _shade(rgb, -0.35)}
+    for j, shape in enumerate(shapes):
+        path = segment_path(sim, i, j)
+        rec.log(path, rr.LineStrips2D([shape.outline], colors=[tones[shape.kind]], radii=[shape.radius]), static=True)
+        rec.log(f"{path}/wheels", rr.LineStrips2D(list(shape.wheels), colors=[WHEEL_COLOUR],
+                                                  radii=[shape.wheel_radius]), static=True)
+        translation = np.concatenate([origin[:, j], np.zeros((len(rows), 1))], axis=-1)
+        rotation = yaw_quaternions(heading[:, j])
+        rec.send_columns(path, indexes=indexes,
+                         columns=rr.Transform3D.columns(translation=translation, quaternion=rotation))
+    front = float(shapes[0].outline[:, 0].max())
+    arrow = max(1.0, 0.4 * float(np.ptp(shapes[0].outline[:, 1])))
+    rec.log(f"{segment_path(sim, i, 0)}/heading",
+            rr.Arrows2D(origins=[[front, 0.0]], vectors=[[arrow, 0.0]], colors=[rgb], radii=[0.12]), static=True)
+
+    chain, chain_rows = chain_points(columns, i, hav_lengths)
+    rec.log(chain_path(sim, i), rr.LineStrips2D.from_fields(colors=[(235, 235, 235)], radii=[0.04]), static=True)
+    rec.send_columns(chain_path(sim, i), indexes=_indexes(columns["step"][chain_rows], dt),
+                     columns=rr.LineStrips2D.columns(strips=chain))
+
+    xy = np.stack([columns["x"][rows], columns["y"][rows]], axis=-1).astype(float)
+    pieces, keep = driven_increments(xy, world)
+    rec.log(driven_path(sim, i), rr.LineStrips2D.from_fields(colors=[_shade(rgb, 0.2)], radii=[0.06]), static=True)
+    rec.send_columns(driven_path(sim, i), indexes=_indexes(columns["step"][rows][keep], dt),
+                     columns=rr.LineStrips2D.columns(strips=pieces))
+
+
+def _log_footprint(rec, sim, i, columns, radius, overlapping, rgb, dt, names) -> None:
+    rows = hav_rows(columns, i)
+    xy = np.stack([columns["x"][rows], columns["y"][rows]], axis=-1).astype(float)
+    finite = np.isfinite(xy).all(axis=-1)
+    rows, xy = rows[finite], xy[finite]
+    if len(rows) == 0:
+        return
+    path = footprint_path(sim, i)
+    steps = np.asarray(columns["step"])[rows]
+    rec.log(path, rr.LineStrips2D.from_fields(strips=[circle(radius)], radii=[0.06]), static=True)
+    translation = np.concatenate([xy, np.zeros((len(rows), 1))], axis=-1)
+    rec.send_columns(path, indexes=_indexes(steps, dt),
+                     columns=rr.Transform3D.columns(translation=translation, scale=np.tile(_MIRROR_Y, (len(rows), 1))))
+    # The colour only where it changes: the sim's colour, red while the footprint overlaps another's.
+    hit = np.asarray(overlapping, dtype=bool)[steps]
+    change = np.flatnonzero(np.r_[True, hit[1:] != hit[:-1]])
+    colours = np.where(hit[change, None], COLLISION_COLOUR, _shade(rgb, 0.25)).astype(np.uint8)
+    rec.send_columns(path, indexes=_indexes(steps[change], dt), columns=rr.LineStrips2D.columns(colors=colours))
+    # In the mirrored footprint frame -radius is above the circle in every view.
+    rec.log(f"{path}/name", rr.Points2D([[0.0, -radius]], radii=[0.05], colors=[rgb],
+                                        labels=[hav_label(i, names)], show_labels=True), static=True)
+
+
+def _log_signals(rec, sim, i, columns, hav_lengths, dt, world, limit, rgb, names) -> None:
+    rows = hav_rows(columns, i)
+    if len(rows) == 0:
+        return
+    steps = np.asarray(columns["step"])[rows]
+    actual_rows, speed, steering = actual_motion(columns, i, hav_lengths[0], world)
+    # Actual values on the command's rows (NaN where the state was not finite).
+    position = {int(r): k for k, r in enumerate(actual_rows)}
+    take = np.array([position.get(int(r), -1) for r in rows])
+    actual_v = np.where(take >= 0, speed[np.maximum(take, 0)], np.nan)
+    actual_phi = np.where(take >= 0, steering[np.maximum(take, 0)], np.nan)
+    command_v = np.asarray(columns["v"], dtype=float)[rows]
+    command_phi = np.asarray(columns["phi"], dtype=float)[rows]
+    indexes = _indexes(steps, dt)
+    light = _shade(rgb, 0.5)
+    for name, command, actual, unit, scale in (("speed", command_v, actual_v, "m/s", 1.0),
+                                              ("steering", command_phi, actual_phi, "deg", 180 / np.pi)):
+        path = signal_path(i, name, sim)
+        symbol = "v" if name == "speed" else "φ"
+        rec.log(path, rr.SeriesLines(names=[f"{sim} {symbol} command [{unit}]", f"{sim} {symbol} actual [{unit}]"],
+                                     colors=[light, rgb], widths=[1.0, 2.0]), static=True)
+        values = np.stack([command, actual], axis=-1) * scale
+        rec.send_columns(path, indexes=indexes, columns=rr.Scalars.columns(scalars=values))
+
+    n = len(hav_lengths)
+    if n > 1:
+        headings = np.stack([np.asarray(columns[f"theta_{j}"], dtype=float)[rows] for j in range(n)], axis=-1)
+        delta = np.degrees(wrap_angle(np.diff(headings, axis=-1)))  # δ_j = Θ_j − Θ_{j−1}, (T, N)
+        path = signal_path(i, "articulation", sim)
+        tones = [_shade(rgb, -0.4 + 0.8 * k / max(n - 2, 1)) for k in range(n - 1)]
+        rec.log(path, rr.SeriesLines(names=[f"{sim} δ{j} [deg]" for j in range(1, n)], colors=tones,
+                                     widths=[1.5]), static=True)
+        rec.send_columns(path, indexes=indexes, columns=rr.Scalars.columns(scalars=delta))
+        ends = np.array([steps.min(), steps.max()])
+        limit_path = f"signals/v{i}/articulation/limit"
+        rec.log(limit_path, rr.SeriesLines(names=["+δmax [deg]", "−δmax [deg]"], colors=[LIMIT_COLOUR] * 2,
+                                           widths=[2.0]), static=True)
+        bounds = np.degrees(limit) * np.array([[1.0, -1.0], [1.0, -1.0]])
+        rec.send_columns(limit_path, indexes=_indexes(ends, dt), columns=rr.Scalars.columns(scalars=bounds))
+
+
+def _outcome(summary: Mapping[str, Any] | None, error: str | None) -> tuple[str, int] | None:
+    if summary is None:
+        return None
+    return ("error" if error else str(summary.get("outcome", "?"))), int(summary.get("steps", 0))
+
+
+def _log_markers(rec, sim, i, events, summary, rgb, dt, error) -> None:
+    """Points at y = 0 on the HAV's plots: its safety events, its arrivals and the end of the run."""
+    safety = [e for e in events if e["event"] in _SAFETY_EVENTS and i in (int(e["hav"]), int(e.get("other", -1)))]
+    if safety:
+        path = marker_path(i, sim, "safety")
+        rec.log(path, rr.SeriesPoints(names=f"{sim} collision/jackknife", colors=[COLLISION_COLOUR], markers="cross",
+                                      marker_sizes=8.0), static=True)
+        rec.send_columns(path, indexes=_indexes([int(e["step"]) for e in safety], dt),
+                         columns=rr.Scalars.columns(scalars=np.zeros(len(safety))))
+    steps = [int(e["step"]) for e in events if int(e["hav"]) == i and str(e["event"]).startswith("arrived")]
+    outcome = _outcome(summary, error)
+    if outcome is not None:
+        steps.append(outcome[1])
+    if steps:
+        path = marker_path(i, sim, "outcome")
+        rec.log(path, rr.SeriesPoints(names=f"{sim} arrival / end", colors=[rgb], markers="diamond",
+                                      marker_sizes=6.0), static=True)
+        steps = sorted(set(steps))
+        rec.send_columns(path, indexes=_indexes(steps, dt), columns=rr.Scalars.columns(scalars=np.zeros(len(steps))))
 
 
 def _log_planned_paths(rec, sim: str, paths, world: World, dt: float, rgb) -> None:
@@ -361,38 +764,79 @@ def _log_planned_paths(rec, sim: str, paths, world: World, dt: float, rgb) -> No
             counts.append(len(pieces))
             steps.append(int(plan["step"]))
         path = planned_path(sim, hav)
-        rec.log(path, rr.LineStrips2D.from_fields(colors=[rgb], radii=[0.5 * LINE_RADIUS]), static=True)
+        rec.log(path, rr.LineStrips2D.from_fields(colors=[rgb], radii=[0.04]), static=True)
         rec.send_columns(
             path, indexes=_indexes(steps, dt), columns=rr.LineStrips2D.columns(strips=strips).partition(counts)
         )
 
 
-def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any], dt: float) -> None:
-    """One HAV's context maps over time as an RGB image per step (see `context_image`)."""
-    frames = context_image(maps["filtered"], maps["blocked"], maps.get("speeds"), maps.get("steerings"))
+def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any], dt: float,
+                     columns: Mapping[str, np.ndarray] | None = None) -> None:
+    """One HAV's context maps over time as an RGB image per step (see `context_image`), labelled axes and a
+    legend (static), and the executed action (v, φ) of each step from the trace `columns` if given."""
+    speeds, steerings = maps.get("speeds"), maps.get("steerings")
+    frames = context_image(maps["filtered"], maps["blocked"], speeds, steerings)
     if len(frames) == 0:
         return
     height, width = frames.shape[1:3]
-    path = context_path(sim, int(maps["hav"]))
+    hav = int(maps["hav"])
+    base = context_path(sim, hav)
+    steps = np.asarray(maps["steps"], dtype=np.int64)
     image_format = rr.components.ImageFormat(width=width, height=height, color_model="RGB", channel_datatype="U8")
-    rec.log(path, rr.Image.from_fields(format=image_format, magnification_filter="Nearest"), static=True)
-    rec.send_columns(
-        path, indexes=_indexes(maps["steps"], dt), columns=rr.Image.columns(buffer=frames.reshape(len(frames), -1))
-    )
-
-
-def log_events(rec: rr.RecordingStream, sim: str, events: Iterable[Mapping[str, Any]], dt: float) -> None:
-    """Events as TextLog entries at their step."""
-    events = sorted(events, key=lambda event: int(event["step"]))
-    if not events:
+    rec.log(f"{base}/map", rr.Image.from_fields(format=image_format, magnification_filter="Nearest"), static=True)
+    rec.send_columns(f"{base}/map", indexes=_indexes(steps, dt),
+                     columns=rr.Image.columns(buffer=frames.reshape(len(frames), -1)))
+    if speeds is None or steerings is None:
         return
-    rec.send_columns(
-        events_path(sim),
-        indexes=_indexes([int(event["step"]) for event in events], dt),
-        columns=rr.TextLog.columns(
-            text=[event_text(event) for event in events], level=[event_level(str(event["event"])) for event in events]
-        ),
-    )
+    speeds_sorted = np.sort(np.asarray(speeds, dtype=float))[::-1]
+    steer_sorted = np.degrees(np.sort(np.asarray(steerings, dtype=float))[::-1])
+    positions = [[-0.15, r + 0.5] for r in range(height)] + [[c + 0.5, height + 0.15] for c in range(width)]
+    labels = [f"v {v:g}" for v in speeds_sorted] + [f"φ {p:+.0f}°" for p in steer_sorted]
+    positions += [[width / 2, -0.35], [width / 2, height + 0.75]]
+    labels += ["rows: speed v [m/s] · columns: steering φ [deg] (left turn left)",
+               "green: interest C_F (brighter = higher) · red: blocked (B) · ○ executed action"]
+    rec.log(f"{base}/axes", rr.Points2D(positions, radii=[0.02], colors=[(200, 200, 200)], labels=labels,
+                                        show_labels=True), static=True)
+    if columns is None:
+        return
+    rows = hav_rows(columns, hav)
+    by_step = dict(zip(np.asarray(columns["step"])[rows].tolist(), rows.tolist(), strict=True))
+    chosen = [(s, by_step[s]) for s in steps.tolist() if s in by_step]
+    if not chosen:
+        return
+    take = np.array([r for _, r in chosen])
+    pixels = action_pixels(np.asarray(columns["v"], dtype=float)[take], np.asarray(columns["phi"], dtype=float)[take],
+                           speeds, steerings)
+    finite = np.isfinite(pixels).all(axis=-1)
+    if not finite.any():
+        return
+    rec.log(f"{base}/action", rr.Points2D.from_fields(radii=[0.12], colors=[(255, 255, 255)]), static=True)
+    rec.send_columns(f"{base}/action", indexes=_indexes(np.array([s for s, _ in chosen])[finite], dt),
+                     columns=rr.Points2D.columns(positions=pixels[finite]))
+
+
+def log_events(rec: rr.RecordingStream, sim: str, events: Iterable[Mapping[str, Any]], dt: float,
+               names: Sequence[str] | None = None, summary: Mapping[str, Any] | None = None,
+               error: str | None = None) -> None:
+    """Events as TextLog entries at their step, and the run's outcome as the last one."""
+    events = sorted(events, key=lambda event: int(event["step"]))
+    steps = [int(event["step"]) for event in events]
+    texts = [event_text(event, names) for event in events]
+    levels = [event_level(str(event["event"])) for event in events]
+    outcome = _outcome(summary, error)
+    if outcome is not None:
+        kind, last = outcome
+        detail = f": {error}" if error else ""
+        steps.append(last)
+        texts.append(f"{sim} outcome {kind} after {last} steps ({last * dt:.2f} s){detail}")
+        levels.append(event_level(kind) if kind != "success" else rr.TextLogLevel.INFO)
+    if not steps:
+        return
+    rec.send_columns(events_path(sim), indexes=_indexes(steps, dt),
+                     columns=rr.TextLog.columns(text=texts, level=levels))
+
+
+_PAIR_COLUMN = re.compile(r"^(?P<pair>[a-z]+-[a-z]+)_(?P<measure>.+)$")
 
 
 def divergence_columns(frame) -> list[str]:
@@ -402,11 +846,20 @@ def divergence_columns(frame) -> list[str]:
     ]
 
 
-def log_divergence(rec: rr.RecordingStream, frame, dt: float | None = None) -> None:
-    """Per HAV and numeric column a time series at divergence/v<i>/<column>.
+def divergence_measure(column: str) -> tuple[str, str]:
+    """(measure, pair) of a divergence column: "twin-physics_position_error_m" -> ("position_error_m",
+    "twin-physics"); a column without a pair prefix -> (column, "")."""
+    match = _PAIR_COLUMN.match(column)
+    return (match["measure"], match["pair"]) if match else (column, "")
 
-    frame: pandas DataFrame with `t` [s], `hav` and numeric columns. Rows go on `sim_time`, and on `step`
-    too when the frame has a `step` column or dt [s] is given (step = round(t / dt)).
+
+def log_divergence(rec: rr.RecordingStream, frame, dt: float | None = None, names: Sequence[str] | None = None,
+                   colours: Mapping[str, Sequence[int]] | None = None) -> None:
+    """Per HAV, measure and pair a time series at divergence/v<i>/<measure>/<pair>.
+
+    frame: pandas DataFrame with `t` [s], `hav` and numeric columns ({pair}_{measure}). Rows go on
+    `sim_time`, and on `step` too when the frame has a `step` column or dt [s] is given (step = round(t/dt)).
+    colours: per pair its line colour (default: the colour of the pair's second simulator).
     """
     t = frame["t"].to_numpy(dtype=float)
     hav = frame["hav"].to_numpy()
@@ -423,17 +876,39 @@ def log_divergence(rec: rr.RecordingStream, frame, dt: float | None = None) -> N
         if steps is not None:
             indexes.insert(0, rr.TimeColumn("step", sequence=steps[rows]))
         for column in divergence_columns(frame):
-            path = divergence_path(int(i), column)
-            rec.log(path, rr.SeriesLines(names=f"v{int(i)} {column}", colors=[_hav_colour(int(i))]), static=True)
+            measure, pair = divergence_measure(column)
+            path = divergence_path(int(i), measure, pair)
+            colour = (colours or {}).get(pair) or _pair_colour(pair)
+            rec.log(path, rr.SeriesLines(names=f"{pair or hav_label(int(i), names)} {measure}", colors=[colour]),
+                    static=True)
             rec.send_columns(
                 path, indexes=indexes, columns=rr.Scalars.columns(scalars=frame[column].to_numpy(dtype=float)[rows])
             )
 
 
-def _hav_colour(i: int) -> tuple[int, int, int]:
-    palette = [(31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
-               (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)]  # fmt: skip
-    return palette[i % len(palette)]
+def _pair_colour(pair: str) -> tuple[int, ...]:
+    """A pair's colour: the mix of its two simulators' colours."""
+    if "-" not in pair:
+        return OTHER_COLOUR
+    a, b = (np.asarray(_colour(sim, None), dtype=float) for sim in pair.split("-", 1))
+    return tuple(int(c) for c in 0.35 * a + 0.65 * b)
+
+
+def log_splits(rec: rr.RecordingStream, per_pair, dt: float, names: Sequence[str] | None = None) -> None:
+    """The first differing decision of every HAV and pair: a marker on its divergence plots at y = 0, and a
+    TextLog entry in events/comparison. per_pair: the comparison's per_pair table (hav, pair, split_step)."""
+    rows = [(int(h), str(p), int(s)) for h, p, s in zip(per_pair["hav"], per_pair["pair"], per_pair["split_step"],
+                                                       strict=True) if int(s) >= 0]
+    for hav, pair, step in rows:
+        path = f"divergence/v{hav}/split/{pair}"
+        rec.log(path, rr.SeriesPoints(names=f"{pair} first different decision", colors=[_pair_colour(pair)],
+                                      markers="up", marker_sizes=7.0), static=True)
+        rec.send_columns(path, indexes=_indexes([step], dt), columns=rr.Scalars.columns(scalars=[0.0]))
+    if rows:
+        rows.sort(key=lambda row: row[2])
+        rec.send_columns("events/comparison", indexes=_indexes([r[2] for r in rows], dt), columns=rr.TextLog.columns(
+            text=[f"{hav_label(h, names)} {p}: first different decision" for h, p, _ in rows],
+            level=[rr.TextLogLevel.INFO] * len(rows)))
 
 
 # ------------------------------------------------------------------------------------------ blueprint
@@ -442,56 +917,139 @@ def _hav_colour(i: int) -> tuple[int, int, int]:
 def blueprint(
     sims: Sequence[str] = ("twin", "physics"),
     havs: int | Iterable[int] = 10,
-    context_hav: int | None = 0,
-    divergence: Sequence[str] = ("position_error_m", "heading_error_deg"),
+    follow: int | None = 0,
+    measures: Sequence[str] = ("position_error_m", "heading_error_deg"),
     bounds: tuple[tuple[float, float], tuple[float, float]] | None = None,
     context_sims: Sequence[str] | None = None,
+    names: Sequence[str] | None = None,
+    follow_radius: float = 25.0,
+    articulated: Iterable[int] | None = None,
 ) -> rrb.Blueprint:
-    """The default layout: one 2D view per simulator side by side (world/<sim> plus goals and bounds),
-    below them the context map of `context_hav` per simulator, one time-series view per divergence
-    column (none if `divergence` is empty) and the event log; the time panel on `sim_time`.
+    """The default layout.
 
-    havs: the HAV indices (or their count) whose driven paths get the "everything up to the cursor"
-    visible time range (per-entity overrides take full paths, no globs); bounds: ((x0, x1), (y0, y1)) [m]
-    the 2D views open on; context_sims: the simulators with context maps (default: all of `sims`).
+    Top: tabs with the scene, all simulators overlaid (first), then one tab per simulator, opening on
+    `bounds` ((x0, x1), (y0, y1)) [m]; beside them the "follow" view: every simulator overlaid in a square
+    of ±`follow_radius` m that moves with HAV `follow` of the last simulator (which has not turned with it),
+    so that the simulators' copies of that HAV are seen apart. Bottom: one tab per HAV (`follow`'s open) with
+    its speed, steering and articulation plots (all simulators, command and actual, the limit), one plot
+    per divergence measure (all pairs, first differing decisions), the context maps of `context_sims`
+    (default: all) and, at the right, the event log. Time panel on `sim_time`, the other panels collapsed.
+
+    havs: the HAV indices (or their count); names: their scenario names (tab titles); articulated: the HAVs
+    that have joints (default all).
     """
-    havs = range(havs) if isinstance(havs, int) else list(havs)
+    havs = list(range(havs)) if isinstance(havs, int) else [int(i) for i in havs]
+    articulated = set(havs if articulated is None else articulated)
+    context_sims = list(sims if context_sims is None else context_sims)
     trail = rrb.VisibleTimeRanges(
         timeline="step", start=rrb.TimeRangeBoundary.infinite(), end=rrb.TimeRangeBoundary.cursor_relative()
     )
-    visual_bounds = None
-    if bounds is not None:
-        visual_bounds = rrb.VisualBounds2D(x_range=bounds[0], y_range=bounds[1])
-    scenes = [
-        rrb.Spatial2DView(
-            name=sim,
-            origin="world",
-            contents=[f"+ $origin/{sim}/**", "+ $origin/goals/**", "+ $origin/bounds"],
-            overrides={driven_path(sim, i): trail for i in havs},
-            visual_bounds=visual_bounds,
-        )
-        for sim in sims
-    ]
-    bottom: list = []
-    if context_hav is not None:
-        bottom += [
-            rrb.Spatial2DView(name=f"context map {sim} v{context_hav}", origin=f"context/{sim}/v{context_hav}")
-            for sim in (sims if context_sims is None else context_sims)
+    visual_bounds = None if bounds is None else rrb.VisualBounds2D(x_range=bounds[0], y_range=bounds[1])
+
+    def scene(name: str, shown: Sequence[str], origin: str = "world", view_bounds=visual_bounds):
+        contents = ["+ world/grid", "+ world/scale", "+ world/goals/**", "+ world/bounds"]
+        contents += [f"+ world/{sim}/**" for sim in shown]
+        overrides = {driven_path(sim, i): trail for sim in shown for i in havs}
+        return rrb.Spatial2DView(name=name, origin=origin, contents=contents, overrides=overrides,
+                                 visual_bounds=view_bounds, background=(20, 22, 26))
+
+    scenes = [scene("all simulators" if len(sims) > 1 else sims[0], sims)]
+    if len(sims) > 1:
+        scenes += [scene(sim, [sim]) for sim in sims]
+    top: list = [rrb.Tabs(*scenes, active_tab=0)]
+    if follow is not None and follow in havs:
+        reference = sims[-1]
+        box = rrb.VisualBounds2D(x_range=(-follow_radius, follow_radius), y_range=(-follow_radius, follow_radius))
+        top.append(scene(f"follow {hav_label(follow, names)} ({reference})", sims,
+                         origin=footprint_path(reference, follow), view_bounds=box))
+
+    tabs = []
+    for i in havs:
+        markers = [f"+ signals/v{i}/events/**"]
+        plots = [
+            rrb.TimeSeriesView(name=f"{hav_label(i, names)} speed v [m/s]", origin=f"signals/v{i}",
+                               contents=[f"+ signals/v{i}/speed/**", *markers]),
+            rrb.TimeSeriesView(name=f"{hav_label(i, names)} steering φ [deg]", origin=f"signals/v{i}",
+                               contents=[f"+ signals/v{i}/steering/**", *markers]),
         ]
-    plots = [
-        rrb.TimeSeriesView(
-            name=f"divergence {column}", origin="divergence", contents=[f"+ {divergence_path(i, column)}" for i in havs]
-        )
-        for column in divergence
-    ]
-    if plots:
-        bottom.append(rrb.Vertical(*plots) if len(plots) > 1 else plots[0])
+        if i in articulated:
+            plots.append(rrb.TimeSeriesView(name=f"{hav_label(i, names)} articulation δ_j [deg]",
+                                            origin=f"signals/v{i}",
+                                            contents=[f"+ signals/v{i}/articulation/**", *markers]))
+        for measure in measures:
+            plots.append(rrb.TimeSeriesView(
+                name=f"{hav_label(i, names)} {_measure_title(measure)}", origin=f"divergence/v{i}",
+                contents=[f"+ divergence/v{i}/{measure}/**", f"+ divergence/v{i}/split/**", *markers]))
+        maps = [rrb.Spatial2DView(name=f"context map {sim}", origin=context_path(sim, i)) for sim in context_sims]
+        rows = [rrb.Grid(*plots, grid_columns=2 if len(plots) > 3 else len(plots))]
+        if maps:
+            rows.append(rrb.Horizontal(*maps))
+        tabs.append(rrb.Vertical(*rows, row_shares=[3, 2] if maps else None, name=hav_label(i, names)))
+    bottom: list = []
+    if tabs:
+        bottom.append(rrb.Tabs(*tabs, active_tab=havs.index(follow) if follow in havs else 0))
     bottom.append(rrb.TextLogView(name="events", origin="events"))
     return rrb.Blueprint(
-        rrb.Vertical(rrb.Horizontal(*scenes), rrb.Horizontal(*bottom), row_shares=[3, 2]),
-        rrb.TimePanel(timeline="sim_time"),
-        collapse_panels=False,
+        rrb.Vertical(rrb.Horizontal(*top, column_shares=[3, 2] if len(top) > 1 else None),
+                     rrb.Horizontal(*bottom, column_shares=[4, 1]), row_shares=[1, 1]),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(state="collapsed", timeline="sim_time"),
     )
+
+
+def _measure_title(measure: str) -> str:
+    """"position_error_m" -> "position error [m]", "heading_error_deg" -> "heading error [deg]"."""
+    for suffix, unit in (("_m", "m"), ("_deg", "deg"), ("_s", "s")):
+        if measure.endswith(suffix):
+            return f"{measure.removesuffix(suffix).replace('_', ' ')} [{unit}]"
+    return measure.replace("_", " ")
+
+
+# ----------------------------------------------------------------------------------------- live viewing
+
+
+@dataclass(frozen=True)
+class Viewer:
+    """Where a recording goes besides its .rrd file, as `rr.script_add_args`/`rr.script_setup` name them.
+
+    spawn    start a native viewer (`rerun`) and stream to it
+    connect  stream to a running viewer or server at this URL ("" = rerun+http://127.0.0.1:9876/proxy)
+    serve    host a gRPC server and a web viewer and open it in a browser (the process then waits)
+    """
+
+    spawn: bool = False
+    connect: str | None = None
+    serve: bool = False
+
+    def __post_init__(self) -> None:
+        chosen = [self.spawn, self.connect is not None, self.serve]
+        if sum(chosen) > 1:
+            raise ValueError("Viewer: choose one of spawn, connect and serve")
+
+    @property
+    def live(self) -> bool:
+        return self.spawn or self.connect is not None or self.serve
+
+
+DEFAULT_VIEWER_URL = "rerun+http://127.0.0.1:9876/proxy"
+
+
+def _sinks(path: Path, viewer: Viewer | None) -> tuple[list, str | None]:
+    """(sinks, the URL a browser opens for --serve)."""
+    sinks: list = [rr.FileSink(path)]
+    if viewer is None or not viewer.live:
+        return sinks, None
+    if viewer.spawn:
+        rr.spawn(connect=False)
+        sinks.append(rr.GrpcSink(DEFAULT_VIEWER_URL))
+    elif viewer.connect is not None:
+        sinks.append(rr.GrpcSink(viewer.connect or DEFAULT_VIEWER_URL))
+    else:
+        server = rr.GrpcServerSink()
+        sinks.append(server)
+        return sinks, server.uri
+    return sinks, None
 
 
 # ---------------------------------------------------------------------------------------- recordings
@@ -509,70 +1067,75 @@ def recording_id(app_id: str, runs: Sequence[Mapping[str, Any]]) -> str:
     return str(uuid.uuid5(uuid.NAMESPACE_URL, f"prevent-jack/{digest.hexdigest()}"))
 
 
-def _bounds(runs: Sequence[Mapping[str, Any]]):
-    world = runs[0]["world"]
-    if world.is_torus:
-        return (0.0, float(world.size)), (0.0, float(world.size))
-    xs, ys = [], []
-    for run in runs:
-        columns = trace_columns(run["trace"])
-        xs.append(np.asarray(columns["x"], dtype=float))
-        ys.append(np.asarray(columns["y"], dtype=float))
-        for hav_goals in run["goals"]:
-            poses = np.asarray(hav_goals, dtype=float).reshape(-1, 3)
-            xs.append(poses[:, 0])
-            ys.append(poses[:, 1])
-    x, y = np.concatenate(xs), np.concatenate(ys)
-    x, y = x[np.isfinite(x)], y[np.isfinite(y)]
-    if len(x) == 0 or len(y) == 0:
-        return None
-    margin = 0.1 * max(np.ptp(x), np.ptp(y)) + 20.0
-    return (float(x.min() - margin), float(x.max() + margin)), (float(y.min() - margin), float(y.max() + margin))
-
-
 def write_recording(
     path: str | Path,
     runs: Sequence[Mapping[str, Any]],
     divergence=None,
-    context_hav: int | None = 0,
+    follow: int | None = 0,
     app_id: str = "prevent-jack",
+    per_pair=None,
+    viewer: Viewer | None = None,
 ) -> Path:
-    """Log every run (dicts of `log_run`'s keyword arguments, `sim` first) and the divergence frame into
-    one .rrd at `path`, with `blueprint(...)` as its default blueprint. Returns the path.
+    """Log every run (dicts of `log_run`'s keyword arguments, `sim` first), the divergence frame and the
+    first differing decisions (`per_pair`) into one .rrd at `path`, with `blueprint(...)` as its default
+    blueprint; with a live `viewer`, to that viewer as well. Returns the path.
 
-    context_hav: the HAV whose context maps the blueprint shows (if no run has maps of it, the first HAV
-    that has maps; no context view when no run has maps).
+    follow: the HAV the blueprint's follow view moves with and whose tab it opens (None: no follow view).
     """
     if not runs:
         raise ValueError("write_recording needs at least one run")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     columns = divergence_columns(divergence) if divergence is not None and len(divergence) > 0 else []
-    mapped = [(str(run["sim"]), int(m["hav"])) for run in runs for m in _map_list(run.get("maps"))]
-    if mapped and context_hav not in {hav for _, hav in mapped}:
-        context_hav = mapped[0][1]  # show the HAV whose maps were recorded
+    measures = list(dict.fromkeys(divergence_measure(c)[0] for c in columns))
+    n_havs = max(len(run["lengths"]) for run in runs)
+    names = runs[0].get("names")
+    mapped = {str(run["sim"]) for run in runs if _map_list(run.get("maps"))}
+    box = _scene_box(runs)
     bp = blueprint(
         sims=[str(run["sim"]) for run in runs],
-        havs=max(len(run["lengths"]) for run in runs),
-        context_hav=context_hav if mapped else None,
-        divergence=columns,
-        bounds=_bounds(runs),
-        context_sims=[sim for sim, hav in mapped if hav == context_hav],
+        havs=n_havs,
+        follow=follow if follow is not None and 0 <= follow < n_havs else None,
+        measures=measures,
+        bounds=box,
+        context_sims=[str(run["sim"]) for run in runs if str(run["sim"]) in mapped],
+        names=names,
+        articulated=[i for i in range(n_havs) if any(i < len(r["lengths"]) and len(r["lengths"][i]) > 1
+                                                     for r in runs)],
     )
     rec = rr.RecordingStream(app_id, recording_id=recording_id(app_id, runs))
-    rec.save(path, default_blueprint=bp)  # stream to the file from here on
+    sinks, web_url = _sinks(path, viewer)
+    rec.set_sinks(*sinks, default_blueprint=bp)  # stream to the file (and a viewer) from here on
     rec.send_recording_name(path.stem)
+    dt = time_step(trace_columns(runs[0]["trace"]))
+    log_static_world(rec, runs[0]["world"], runs[0]["goals"], box, names)
     for run in runs:
         log_run(rec, **run)
     if columns:
-        log_divergence(rec, divergence, dt=time_step(trace_columns(runs[0]["trace"])))
+        log_divergence(rec, divergence, dt=dt, names=names)
+    if per_pair is not None and len(per_pair) > 0:
+        log_splits(rec, per_pair, dt, names)
     rec.flush()
+    if web_url is not None:
+        rr.serve_web_viewer(open_browser=True, connect_to=web_url)
+        print(f"serving the recording at {web_url} (web viewer: http://localhost:9090); Ctrl-C to stop")
+        _wait_until_interrupted()
     rec.disconnect()
     return path
 
 
-def twin_run(scenario, result, sim: str = "twin") -> dict[str, Any]:
-    """`log_run` arguments for a pj_core.twin.RunResult of `scenario` (paths and context maps if present)."""
+def _wait_until_interrupted() -> None:
+    import time
+
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        pass
+
+
+def twin_run(scenario, result, sim: str = "twin", limit: float | None = None, error: str | None = None) -> dict:
+    """`log_run` arguments for a pj_core.run.RunResult of `scenario` (paths and context maps if present)."""
     return {
         "sim": sim,
         "trace": result.trace,
@@ -582,16 +1145,27 @@ def twin_run(scenario, result, sim: str = "twin") -> dict[str, Any]:
         "events": getattr(result, "events", ()) or (),
         "paths": getattr(result, "paths", ()) or (),
         "maps": getattr(result, "context_maps", None),
+        "names": [hav.name for hav in scenario.havs],
+        "presets": [hav.preset for hav in scenario.havs],
+        "summary": getattr(result, "summary", None),
+        "limit": limit,
+        "error": error,
     }
 
 
-def write_twin_recording(path: str | Path, scenario, result, app_id: str = "prevent-jack") -> Path:
-    """A twin run alone (`pj twin ... --rrd FILE`): one 2D view, context maps if the result has them."""
-    return write_recording(path, [twin_run(scenario, result)], app_id=app_id)
+def write_twin_recording(path: str | Path, scenario, result, app_id: str = "prevent-jack", follow: int | None = 0,
+                         limit: float | None = None, viewer: Viewer | None = None) -> Path:
+    """A twin run alone (`pj twin ... --rrd FILE`): its scene, the follow view, its signals and context maps."""
+    return write_recording(path, [twin_run(scenario, result, limit=limit)], follow=follow, app_id=app_id,
+                           viewer=viewer)
 
 
-def write_comparison_recording(path: str | Path, comparison, app_id: str = "prevent-jack") -> Path:
-    """Every run of a pj_mujoco.compare.Comparison (`runs`: simulator name -> RunResult of `scenario`) and its
-    `divergence` time series in one recording, the simulators side by side."""
-    runs = [twin_run(comparison.scenario, result, sim) for sim, result in comparison.runs.items()]
-    return write_recording(path, runs, divergence=getattr(comparison, "divergence", None), app_id=app_id)
+def write_comparison_recording(path: str | Path, comparison, app_id: str = "prevent-jack", follow: int | None = 0,
+                               limit: float | None = None, viewer: Viewer | None = None) -> Path:
+    """Every run of a pj_mujoco.compare.Comparison (`runs`: simulator name -> RunResult of `scenario`), its
+    `divergence` time series and first differing decisions in one recording, the simulators overlaid."""
+    errors = getattr(comparison, "errors", {}) or {}
+    runs = [twin_run(comparison.scenario, result, sim, limit=limit, error=errors.get(sim))
+            for sim, result in comparison.runs.items()]
+    return write_recording(path, runs, divergence=getattr(comparison, "divergence", None), follow=follow,
+                           app_id=app_id, per_pair=getattr(comparison, "per_pair", None), viewer=viewer)

@@ -78,7 +78,8 @@ class RunResult:
     paths: list[dict[str, Any]] = field(default_factory=list)
     """Each planned Dubins path: {"step", "hav", "xy": (M, 2)} (only with a trace)."""
     context_maps: dict[str, Any] | None = None
-    """One HAV's merged maps over time: {"hav", "steps", "speeds", "steerings", "filtered", "blocked"}."""
+    """Merged maps over time: {"hav", "steps", "speeds", "steerings", "filtered", "blocked"} of the run's
+    `context_hav` ((T, n_v, n_φ) each), and "fleet_filtered", "fleet_blocked" (T, H, n_v, n_φ) of every HAV."""
 
     @property
     def outcome(self) -> str:
@@ -163,10 +164,9 @@ class RunMonitor:
             self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
         self.was_blocked = decision.moving_blocked
         if self.wants_maps and decision.maps:
-            i = self.context_hav
             self.context_steps.append(step)
-            self.context_filtered.append(decision.filtered[i].copy())
-            self.context_blocked.append(decision.blocked[i].copy())
+            self.context_filtered.append(decision.filtered.copy())  # every HAV's: (H, n_v, n_φ)
+            self.context_blocked.append(decision.blocked.copy())
 
     def judge(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
         """Book the step that led to `state` (driven: (H,) distance [m] each HAV covered in it)."""
@@ -263,9 +263,11 @@ class RunMonitor:
         context = None
         if self.context_steps:
             grid = controller.grid
-            context = {"hav": self.context_hav, "steps": np.array(self.context_steps), "speeds": grid.speeds,
-                       "steerings": grid.steerings, "filtered": np.array(self.context_filtered),
-                       "blocked": np.array(self.context_blocked)}
+            fleet_filtered, fleet_blocked = np.array(self.context_filtered), np.array(self.context_blocked)
+            i = self.context_hav
+            context = {"hav": i, "steps": np.array(self.context_steps), "speeds": grid.speeds,
+                       "steerings": grid.steerings, "filtered": fleet_filtered[:, i], "blocked": fleet_blocked[:, i],
+                       "fleet_filtered": fleet_filtered, "fleet_blocked": fleet_blocked}
         return RunResult(summary=summary, trace=trace, events=self.events, paths=self.paths, context_maps=context)
 
 

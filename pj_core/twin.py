@@ -31,7 +31,8 @@ class Twin:
         """Simulate until success, deadlock or the step cap.
 
         on_step(k, decision) is called after each decision; record_trace=False skips the trace (studies);
-        context_hav keeps that HAV's merged context maps (C_F and B) for every step.
+        context_hav keeps the merged context maps (C_F and B) of every step: that HAV's and the whole fleet's
+        (RunResult.context_maps).
         """
         monitor = RunMonitor(self.scenario, self.params, self.run_params, record_trace, context_hav)
         state = FleetState(self.scenario)

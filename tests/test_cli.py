@@ -25,3 +25,19 @@ def test_a_bad_simulator_list_is_refused_by_name_before_any_run(simulators, tmp_
 def test_a_bad_acceleration_list_is_refused_by_the_sweep(accel, tmp_path, capsys):
     assert main(["sweep", "--accel", accel, "--out", str(tmp_path / "out")]) == 2
     assert "--accel" in capsys.readouterr().err
+
+
+def test_live_viewing_options_exclude_each_other(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["compare", "--spawn", "--serve", "--out", str(tmp_path / "out")])
+    assert exit_info.value.code == 2 and "not allowed with argument" in capsys.readouterr().err
+
+
+def test_live_viewing_is_refused_without_a_recording_before_any_run(tmp_path, capsys):
+    assert main(["twin", "--havs", "2", "--spawn"]) == 2
+    assert "--rrd" in capsys.readouterr().err
+    assert main(["compare", "--connect", "--no-recording", "--out", str(tmp_path / "out")]) == 2
+    assert "--no-recording" in capsys.readouterr().err
+    assert main(["compare", "--connect", "localhost:9876", "--out", str(tmp_path / "out")]) == 2
+    assert "--connect" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

@@ -1,5 +1,7 @@
-"""Rerun recordings: valid .rrd files, the documented entity paths, outlines from the axle chain, torus seams."""
+"""Rerun recordings: valid .rrd files, the documented entity paths, vehicles to their real widths, footprints,
+signals, events and outcomes, context maps of every HAV, the blueprint, live viewing options, torus seams."""
 
+import importlib.util
 import re
 import shutil
 import subprocess
@@ -63,64 +65,166 @@ def rerun_cli() -> str | None:
     return str(candidate) if candidate.exists() else shutil.which("rerun")
 
 
-def entity_paths_in(path: Path) -> set[str]:
-    """The data entity paths of an .rrd, read back with `rerun rrd print` (no catalog server needed)."""
+def components_in(path: Path) -> dict[str, set[str]]:
+    """Entity path -> its components ("Archetype:field"), read back with `rerun rrd print` (no catalog server)."""
     out = subprocess.run([rerun_cli(), "rrd", "print", str(path)], capture_output=True, text=True, check=True)
-    paths = set(re.findall(r" - /(\S+) - data columns", out.stdout))
-    return {p for p in paths if p.split("/")[0] in ("world", "context", "divergence", "events")}
+    found: dict[str, set[str]] = {}
+    for entity, columns in re.findall(r" - /(\S+) - data columns: \[([^\]]*)\]", out.stdout):
+        found.setdefault(entity, set()).update(columns.split())
+    layers = ("world", "context", "signals", "divergence", "events")
+    return {e: c for e, c in found.items() if e.split("/")[0] in layers}
+
+
+def entity_paths_in(path: Path) -> set[str]:
+    return set(components_in(path))
+
+
+def viewer_check():
+    """tools/viewer_check.py as a module."""
+    script = Path(__file__).parents[1] / "tools" / "viewer_check.py"
+    spec = importlib.util.spec_from_file_location("viewer_check", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def needs_rerun_cli():
+    if rerun_cli() is None:
+        pytest.skip("no rerun CLI to read the file back with")
+
+
+def with_outcome(runs, outcome="deadlock"):
+    for run in runs:
+        run["summary"] = {"outcome": outcome, "steps": int(np.max(run["trace"]["step"]))}
+        run["names"] = ["tug-a", "tug-b"]
+    return runs
+
+
+PER_PAIR = pd.DataFrame({"hav": [0, 1], "pair": ["twin-physics"] * 2, "split_step": [12, -1]})
 
 
 @pytest.fixture(scope="module")
 def recording(tmp_path_factory):
     runs, divergence = two_simulator_runs()
+    divergence = divergence.rename(columns=lambda c: c if c in ("t", "hav") else f"twin-physics_{c}")
     path = tmp_path_factory.mktemp("rrd") / "recording.rrd"
-    return rl.write_recording(path, runs, divergence=divergence, context_hav=1)
+    return rl.write_recording(path, with_outcome(runs), divergence=divergence, follow=1, per_pair=PER_PAIR)
 
 
 def test_a_two_simulator_recording_is_a_valid_non_empty_rrd(recording):
     assert recording.stat().st_size > 10_000
     assert recording.read_bytes()[:4] == b"RRF2"
-    if rerun_cli() is None:
-        pytest.skip("no rerun CLI to verify the file with")
+    needs_rerun_cli()
     verified = subprocess.run([rerun_cli(), "rrd", "verify", str(recording)], capture_output=True, text=True)
     assert verified.returncode == 0, verified.stderr
 
 
-def test_the_recording_holds_exactly_the_documented_entity_paths(recording):
-    if rerun_cli() is None:
-        pytest.skip("no rerun CLI to read the file back with")
-    expected = {"world/goals/v0", "world/goals/v1"}
-    expected |= rl.expected_entity_paths("twin", LENGTHS, planned=[0], context_hav=1)
-    expected |= rl.expected_entity_paths("physics", LENGTHS)
-    expected |= {f"divergence/v{i}/{c}" for i in (0, 1) for c in ("position_error_m", "heading_error_deg")}
-    assert entity_paths_in(recording) == expected
-    assert "world/twin/v1/segment4" in expected and "world/physics/v0/segment2" in expected
+def test_the_recording_holds_the_documented_temporal_entities(recording):
+    needs_rerun_cli()
+    found = components_in(recording)
+    temporal = rl.expected_entity_paths("twin", LENGTHS, planned=[0], context_havs=[1], safety_havs=[0, 1])
+    temporal |= rl.expected_entity_paths("physics", LENGTHS, safety_havs=[0, 1])
+    temporal |= {f"divergence/v{i}/{m}/twin-physics" for i in (0, 1) for m in ("position_error_m", "heading_error_deg")}
+    temporal |= {"divergence/v0/split/twin-physics", "events/comparison"}
+    assert temporal <= set(found), sorted(temporal - set(found))
+    static = {"world", "world/grid", "world/scale", "world/goals/v0", "world/goals/v1", "context/twin/v1/axes"}
+    for sim in ("twin", "physics"):
+        static |= {f"world/{sim}/v{i}/segment{j}/wheels" for i, hav in enumerate(LENGTHS) for j in range(len(hav))}
+        static |= {f"world/{sim}/v{i}/segment0/heading" for i in (0, 1)}
+        static |= {f"world/{sim}/footprints/v{i}/name" for i in (0, 1)}
+    assert set(found) == temporal | static, sorted(set(found) ^ (temporal | static))
+    assert "divergence/v1/split/twin-physics" not in found  # HAV 1 never split
 
 
-def test_segment_outlines_follow_the_axle_chain_of_pj_core():
+def test_vehicles_are_frames_with_a_static_outline_and_footprints_change_colour_only(recording):
+    needs_rerun_cli()
+    found = components_in(recording)
+    segment = found["world/physics/v1/segment4"]
+    assert {"Transform3D:translation", "Transform3D:quaternion", "LineStrips2D:strips"} <= segment
+    assert {"Transform3D:translation", "Transform3D:scale", "LineStrips2D:strips", "LineStrips2D:colors"} \
+        <= found["world/twin/footprints/v0"]
+    assert "LineStrips2D:strips" in found["world/twin/chains/v1"]
+    assert found["signals/v0/speed/twin"] >= {"Scalars:scalars", "SeriesLines:names"}
+    assert found["signals/v0/events/twin/safety"] >= {"Scalars:scalars", "SeriesPoints:markers"}
+
+
+def test_segment_frames_sit_at_each_segments_rear_axle_of_the_axle_chain():
     trace = synthetic_trace(LENGTHS, 5)
     for hav, lengths in enumerate(LENGTHS):
-        lines, rows = rl.segment_strips(trace, hav, lengths, width=0.0)
+        origin, heading, rows = rl.segment_frames(trace, hav, lengths)
         rear = np.stack([trace["x"][rows], trace["y"][rows]], axis=-1)
         headings = np.stack([trace[f"theta_{j}"][rows] for j in range(len(lengths))], axis=-1)
         axles = axle_positions(rear, headings, lengths)
-        assert lines.shape == (5, len(lengths), 2, 2)
-        np.testing.assert_allclose(lines[:, :, 0], axles[:, :-1])
-        np.testing.assert_allclose(lines[:, :, 1], axles[:, 1:])
-        boxes, _ = rl.segment_strips(trace, hav, lengths, width=2.0)
-        assert boxes.shape == (5, len(lengths), 5, 2)
-        np.testing.assert_allclose(boxes[:, :, 0], boxes[:, :, 4])  # closed
-        sides = np.linalg.norm(boxes[:, :, 1] - boxes[:, :, 0], axis=-1)
-        np.testing.assert_allclose(sides, np.broadcast_to(lengths, sides.shape))
-        np.testing.assert_allclose(np.linalg.norm(boxes[:, :, 2] - boxes[:, :, 1], axis=-1), 2.0)
-        np.testing.assert_allclose(boxes[:, :, :4].mean(axis=2), 0.5 * (axles[:, :-1] + axles[:, 1:]))
+        assert origin.shape == (5, len(lengths), 2)
+        np.testing.assert_allclose(origin, axles[:, 1:])
+        np.testing.assert_allclose(heading, headings)
+        # The segment's front axle is lengths[j] ahead of its origin along Θ_j.
+        ahead = origin + np.asarray(lengths) [None, :, None] * np.stack([np.cos(heading), np.sin(heading)], axis=-1)
+        np.testing.assert_allclose(ahead, axles[:, :-1])
+        chain, _ = rl.chain_points(trace, hav, lengths)
+        np.testing.assert_allclose(chain, axles)
+
+
+def test_yaw_quaternions_are_in_rerun_xyzw_order():
+    q = rl.yaw_quaternions([0.0, np.pi / 2])
+    np.testing.assert_allclose(q, [[0, 0, 0, 1], [0, 0, np.sqrt(0.5), np.sqrt(0.5)]], atol=1e-12)
+
+
+def test_a_baggage_train_is_drawn_to_its_preset_widths_with_thin_drawbars():
+    from pj_mujoco.vehicle_spec import PRESETS, kinematic_lengths
+
+    spec = PRESETS["baggage-4cart"]
+    shapes = rl.vehicle_shapes(kinematic_lengths(spec), "baggage-4cart")
+    assert [s.kind for s in shapes] == ["tractor"] + ["drawbar", "cart"] * 4
+    tractor = shapes[0]
+    assert np.ptp(tractor.outline[:, 1]) == pytest.approx(spec.tractor.body_size[1])
+    assert tractor.outline[:, 0].min() == pytest.approx(-spec.tractor.body_rear)
+    assert len(tractor.wheels) == 4 and {round(x, 6) for x in tractor.wheels[:, :, 0].mean(axis=1)} == {
+        0.0, round(spec.tractor.wheelbase, 6)}
+    cart = shapes[2]
+    assert np.ptp(cart.outline[:, 1]) == pytest.approx(spec.carts[0].body_size[1])
+    assert np.ptp(cart.outline[:, 0]) == pytest.approx(spec.carts[0].body_size[0])
+    drawbar = shapes[1]
+    assert len(drawbar.outline) == 2 and drawbar.radius < tractor.radius
+    assert np.ptp(drawbar.outline[:, 0]) == pytest.approx(spec.carts[0].drawbar_length)
+
+
+def test_a_paper_hav_or_a_preset_with_other_lengths_gets_generic_boxes():
+    shapes = rl.vehicle_shapes(LENGTHS[0])
+    assert [s.kind for s in shapes] == ["truck", "trailer", "trailer"]
+    assert all(np.ptp(s.outline[:, 1]) == pytest.approx(rl.GENERIC_WIDTH) for s in shapes)
+    assert [s.kind for s in rl.vehicle_shapes(LENGTHS[1], "baggage-2cart")][0] == "truck"  # 3.5 m is no tractor
+
+
+def test_the_ideal_twins_actual_speed_and_steering_equal_its_commands():
+    scenario = random_scenario(2, 0.12, seed=1)
+    result = Twin(scenario, run=RunParams(max_steps=120)).run()
+    for hav in range(2):
+        rows, speed, steering = rl.actual_motion(result.trace, hav, scenario.havs[hav].geometry.lengths[0],
+                                                 scenario.world)
+        command_v, command_phi = result.trace["v"][rows], result.trace["phi"][rows]
+        moving = np.isfinite(steering)
+        assert moving.sum() > 50
+        np.testing.assert_allclose(speed[:-1], command_v[:-1], atol=1e-9)
+        np.testing.assert_allclose(steering[moving], command_phi[moving], atol=1e-7)
+        assert np.isnan(speed[-1])
+
+
+def test_footprints_overlap_when_closer_than_the_sum_of_their_radii():
+    positions = np.array([[[0.0, 0.0], [25.0, 0.0], [100.0, 0.0]],
+                          [[0.0, 0.0], [19.0, 0.0], [100.0, 0.0]]])  # fmt: skip
+    overlap = rl.overlap_intervals(positions, [10.0, 10.0, 10.0])
+    assert overlap.tolist() == [[False, False, False], [True, True, False]]
+    torus = World("torus", 100.0)
+    wrapped = np.array([[[1.0, 50.0], [95.0, 50.0]]])  # 6 m apart across the seam
+    assert rl.overlap_intervals(wrapped, [4.0, 4.0], torus).tolist() == [[True, True]]
 
 
 def test_rows_with_a_non_finite_state_are_not_drawn():
     trace = synthetic_trace(LENGTHS, 4)
     trace["theta_1"] = trace["theta_1"].copy()
     trace["theta_1"][2] = np.nan  # step 1, HAV 0
-    _, rows = rl.segment_strips(trace, 0, LENGTHS[0])
+    _, _, rows = rl.segment_frames(trace, 0, LENGTHS[0])
     assert list(trace["step"][rows]) == [0, 2, 3]
 
 
@@ -148,13 +252,26 @@ def test_context_maps_become_frames_with_blocked_cells_red_and_fast_speeds_on_to
     assert image.shape == (1, 3, 2, 3) and image.dtype == np.uint8
     assert tuple(image[0, 0, 1]) == (20, 255, 20)  # fast row on top, right turn on the right
     assert tuple(image[0, 2, 0]) == rl.BLOCKED_COLOUR
+    # The executed action lands on the same pixel: fastest row 0, right turn column 1.
+    np.testing.assert_allclose(rl.action_pixels([2.0, 0.0], [-0.5, 0.5], [0.0, 1.0, 2.0], [-0.5, 0.5]),
+                               [[1.5, 0.5], [0.5, 2.5]])
 
 
-def test_event_levels_flag_collisions_and_blocking():
+def test_event_levels_and_texts_name_the_havs_and_flag_failures():
     assert rl.event_level("chain_collision").value == "ERROR"
     assert rl.event_level("all moving actions blocked").value == "WARN"
+    assert rl.event_level("deadlock").value == "WARN"
     assert rl.event_level("arrived at goal 0").value == "INFO"
     assert rl.event_text({"step": 1, "hav": 2, "event": "collision", "other": 5}) == "v2 collision (with v5)"
+    names = ["a", "b", "tug-c", "d", "e", "tug-f"]
+    assert rl.event_text({"step": 1, "hav": 2, "event": "collision", "other": 5}, names) == \
+        "v2 tug-c collision (with v5 tug-f)"
+
+
+def test_divergence_columns_split_into_measure_and_pair():
+    assert rl.divergence_measure("twin-physics_position_error_m") == ("position_error_m", "twin-physics")
+    assert rl.divergence_measure("actuated-physics_heading_error_deg") == ("heading_error_deg", "actuated-physics")
+    assert rl.divergence_measure("position_error_m") == ("position_error_m", "")
 
 
 def test_the_recording_id_is_deterministic_and_follows_the_content():
@@ -163,42 +280,92 @@ def test_the_recording_id_is_deterministic_and_follows_the_content():
     assert rl.recording_id("prevent-jack", runs) != rl.recording_id("prevent-jack", two_simulator_runs(50)[0])
 
 
-def test_the_blueprint_puts_one_view_per_simulator_side_by_side():
-    bp = rl.blueprint(sims=("twin", "physics"), havs=2, context_hav=0)
-    top = bp.root_container.contents[0]
-    assert [view.name for view in top.contents] == ["twin", "physics"]
-    assert set(top.contents[0].visualizer_overrides) == {"world/twin/v0/path/driven", "world/twin/v1/path/driven"}
+def views_of(container):
+    """Every view in a blueprint container, depth first."""
+    for item in getattr(container, "contents", []):
+        if hasattr(item, "contents") and not hasattr(item, "origin"):
+            yield from views_of(item)
+        else:
+            yield item
 
 
-def test_write_twin_recording_works_on_a_real_short_twin_run(tmp_path):
-    scenario = random_scenario(2, 0.12, seed=1)
-    result = Twin(scenario, run=RunParams(max_steps=100)).run(context_hav=1)
-    path = rl.write_twin_recording(tmp_path / "twin.rrd", scenario, result)
-    assert path.stat().st_size > 10_000
-    if rerun_cli() is not None:
-        planned = {plan["hav"] for plan in getattr(result, "paths", ())}
-        context_hav = 1 if getattr(result, "context_maps", None) else None
-        lengths = [h.geometry.lengths for h in scenario.havs]
-        expected = rl.expected_entity_paths("twin", lengths, planned=planned, context_hav=context_hav)
-        expected |= {"world/bounds", "world/goals/v0", "world/goals/v1"}
-        assert entity_paths_in(path) == expected
+def test_the_blueprint_overlays_the_simulators_follows_a_hav_and_groups_the_plots_per_hav():
+    sims = ("twin", "actuated", "physics")
+    bp = rl.blueprint(sims=sims, havs=3, follow=2, names=["tug-a", "tug-b", "tug-c"])
+    views = list(views_of(bp.root_container))
+    names = [str(view.name) for view in views]
+    assert names[:4] == ["all simulators", "twin", "actuated", "physics"]
+    follow = next(view for view in views if str(view.name).startswith("follow"))
+    assert str(follow.name) == "follow v2 tug-c (physics)" and str(follow.origin) == "world/physics/footprints/v2"
+    for i, name in enumerate(["tug-a", "tug-b", "tug-c"]):
+        titles = [n for n in names if n.startswith(f"v{i} {name} ")]
+        assert titles == [f"v{i} {name} speed v [m/s]", f"v{i} {name} steering φ [deg]",
+                          f"v{i} {name} articulation δ_j [deg]", f"v{i} {name} position error [m]",
+                          f"v{i} {name} heading error [deg]"]
+    assert names.count("context map physics") == 3 and names[-1] == "events"
 
 
 def test_the_blueprint_shows_context_maps_only_where_they_were_recorded():
-    bp = rl.blueprint(sims=("twin", "physics"), havs=2, context_hav=1, context_sims=["twin"])
-    bottom = bp.root_container.contents[1]
-    assert [view.origin for view in bottom.contents if getattr(view, "origin", "") == "context/twin/v1"]
-    assert not [view for view in bottom.contents if str(getattr(view, "origin", "")).startswith("context/physics")]
+    bp = rl.blueprint(sims=("twin", "physics"), havs=2, follow=1, context_sims=["twin"])
+    origins = [str(getattr(view, "origin", "")) for view in views_of(bp.root_container)]
+    assert "context/twin/v1" in origins and "context/twin/v0" in origins
+    assert not [origin for origin in origins if origin.startswith("context/physics")]
 
 
-def test_a_comparison_goes_to_one_recording_with_both_simulators_and_the_divergence(tmp_path):
+def test_a_real_twin_run_records_every_havs_context_maps_and_its_outcome(tmp_path):
+    scenario = random_scenario(3, 0.12, seed=1)
+    result = Twin(scenario, run=RunParams(max_steps=80)).run(context_hav=1)
+    maps = result.context_maps
+    assert maps["fleet_filtered"].shape[:2] == (len(maps["steps"]), 3) and len(maps["steps"]) > 50
+    np.testing.assert_array_equal(maps["filtered"], maps["fleet_filtered"][:, 1])
+    path = rl.write_twin_recording(tmp_path / "twin.rrd", scenario, result, follow=1)
+    assert path.stat().st_size > 10_000
+    needs_rerun_cli()
+    found = entity_paths_in(path)
+    assert {f"context/twin/v{i}/map" for i in range(3)} <= found
+    lengths = [h.geometry.lengths for h in scenario.havs]
+    planned = {plan["hav"] for plan in result.paths}
+    assert rl.expected_entity_paths("twin", lengths, planned=planned, context_havs=range(3)) <= found
+    assert "world/bounds" in found  # a torus
+
+
+def test_a_comparison_goes_to_one_recording_with_every_simulator_and_the_divergence(tmp_path):
     scenario = random_scenario(2, 0.12, seed=1)
     twin = Twin(scenario, run=RunParams(max_steps=60)).run(context_hav=0)
     errors = [0.0, 0.1, 0.0, 0.2]
-    divergence = pd.DataFrame({"t": [0.0, 0.05, 0.0, 0.05], "hav": [0, 0, 1, 1], "position_error_m": errors})
-    comparison = SimpleNamespace(scenario=scenario, runs={"twin": twin, "physics": twin}, divergence=divergence)
+    divergence = pd.DataFrame({"t": [0.0, 0.05, 0.0, 0.05], "hav": [0, 0, 1, 1],
+                               "twin-physics_position_error_m": errors})
+    per_pair = pd.DataFrame({"hav": [0, 1], "pair": ["twin-physics"] * 2, "split_step": [1, -1]})
+    comparison = SimpleNamespace(scenario=scenario, runs={"twin": twin, "physics": twin}, divergence=divergence,
+                                 per_pair=per_pair, errors={"physics": "diverged at step 3"})
     path = rl.write_comparison_recording(tmp_path / "recording.rrd", comparison)
-    if rerun_cli() is not None:
-        found = entity_paths_in(path)
-        assert {"world/twin/v1/segment0", "world/physics/v1/segment0", "divergence/v1/position_error_m"} <= found
-        assert {"context/twin/v0/filtered", "context/physics/v0/filtered", "events/physics"} <= found
+    needs_rerun_cli()
+    found = entity_paths_in(path)
+    assert {"world/twin/v1/segment0", "world/physics/v1/segment0", "divergence/v1/position_error_m/twin-physics",
+            "divergence/v0/split/twin-physics", "events/comparison"} <= found
+    assert {"context/twin/v1/map", "context/physics/v0/map", "events/physics"} <= found
+
+
+def test_the_viewer_options_pick_one_live_sink():
+    assert not rl.Viewer().live
+    assert rl.Viewer(connect="").live and rl.Viewer(spawn=True).live
+    with pytest.raises(ValueError, match="one of spawn, connect and serve"):
+        rl.Viewer(spawn=True, serve=True)
+
+
+def test_connect_streams_to_a_running_server_and_still_writes_the_file(tmp_path):
+    needs_rerun_cli()
+    tools = viewer_check()
+    port = tools.free_port()
+    server = subprocess.Popen([rerun_cli(), "--serve-grpc", "--bind", "127.0.0.1", "--port", str(port)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        tools.wait_for_port(port, 30)
+        runs, _ = two_simulator_runs(20)
+        viewer = rl.Viewer(connect=f"rerun+http://127.0.0.1:{port}/proxy")
+        path = rl.write_recording(tmp_path / "live.rrd", with_outcome(runs), viewer=viewer)
+        assert "world/physics/v1/segment4" in entity_paths_in(path)
+        assert server.poll() is None  # the server took the stream and still runs
+    finally:
+        server.terminate()
+        server.wait(10)

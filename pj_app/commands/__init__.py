@@ -55,3 +55,30 @@ def check_range(value, option: str, low: float, high: float, unit: str = "") -> 
     if not ok:
         raise ValueError(f"{option} must be a finite number in [{low:g}, {high:g}]{' ' + unit if unit else ''}; "
                          f"got {value!r}")
+
+
+def add_viewer_arguments(parser) -> None:
+    """--spawn / --connect [URL] / --serve: where the recording goes besides its .rrd file.
+
+    The names and meanings are rr.script_add_args' (--spawn: its default without --headless); --save is the
+    command's own file option and --stdout is left out (the command prints its table there).
+    """
+    group = parser.add_argument_group("live viewing (besides the .rrd file)").add_mutually_exclusive_group()
+    group.add_argument("--spawn", action="store_true",
+                       help="start a native Rerun viewer and stream the recording to it")
+    group.add_argument("--connect", nargs="?", const="", default=None, metavar="URL",
+                       help="stream to a running viewer (default rerun+http://127.0.0.1:9876/proxy)")
+    group.add_argument("--serve", action="store_true",
+                       help="host a gRPC server and a web viewer, open it in a browser and wait (Ctrl-C ends)")
+
+
+def viewer_from_args(args):
+    """The pj_app.recording.Viewer the --spawn / --connect / --serve options ask for (None: the file only)."""
+    from pj_app.recording import Viewer
+
+    viewer = Viewer(spawn=bool(getattr(args, "spawn", False)), connect=getattr(args, "connect", None),
+                    serve=bool(getattr(args, "serve", False)))
+    if viewer.connect and not viewer.connect.startswith(("rerun://", "rerun+http://", "rerun+https://")):
+        raise ValueError(f"--connect must be a URL rerun://, rerun+http:// or rerun+https://…/proxy; "
+                         f"got {viewer.connect!r}")
+    return viewer if viewer.live else None

@@ -15,7 +15,7 @@ import argparse
 import dataclasses
 import math
 
-from pj_app.commands import default
+from pj_app.commands import add_viewer_arguments, default, viewer_from_args
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
 SIMULATORS = ("twin", "actuated", "physics")
@@ -49,8 +49,10 @@ def register(subparsers) -> None:
                         help="longitudinal acceleration limit [m/s²] (default: the vehicle preset's; inf = none)")
     parser.add_argument("--steer-rate", type=float, default=None,
                         help="steering-rate limit [deg/s] (default: the vehicle preset's)")
-    parser.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps are logged")
+    parser.add_argument("--context-hav", type=int, default=0,
+                        help="HAV the recording follows and opens on (every HAV's context maps are recorded)")
     parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
+    add_viewer_arguments(parser)
     parser.set_defaults(run=run_command)
 
 
@@ -63,6 +65,9 @@ def run_command(args) -> int:
     from pj_mujoco import compare
 
     simulators = parse_simulators(args.simulators)
+    viewer = viewer_from_args(args)
+    if viewer is not None and args.no_recording:
+        raise ValueError("--spawn, --connect and --serve show the recording: drop --no-recording")
     scenario = scenarios.load(args.scenario)
     out = Path(args.out)
     check_writable(out)
@@ -71,9 +76,12 @@ def run_command(args) -> int:
     steer_rate = None if args.steer_rate is None else math.radians(args.steer_rate)
     physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate)
     run = dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
-    result = compare.compare(scenario, load_preset(args.params), run, physics, context_hav=args.context_hav,
+    params = load_preset(args.params)
+    result = compare.compare(scenario, params, run, physics, context_hav=args.context_hav,
                              simulators=simulators, progress=None if args.no_progress else progress_bars(run.max_steps))
-    paths = write_comparison(result, out, recording=not args.no_recording)
+    paths = write_comparison(result, out, recording=not args.no_recording,
+                             recording_options={"follow": args.context_hav, "limit": params.jackknife.limit,
+                                                "viewer": viewer})
     print(format_comparison(result))
     for name, path in paths.items():
         print(f"{name:>14}: {path}")

@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from pj_app.commands import check_output_file, default
+from pj_app.commands import add_viewer_arguments, check_output_file, default, viewer_from_args
 from pj_core.run import RunParams
 
 
@@ -37,7 +37,9 @@ def register(subparsers) -> None:
     out.add_argument("--json", action="store_true", help="print the summary as JSON")
     out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
     out.add_argument("--rrd", metavar="FILE.rrd", help="write a Rerun recording of the run")
-    out.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps go to the recording")
+    out.add_argument("--context-hav", type=int, default=0,
+                     help="HAV the recording follows and opens on (every HAV's context maps are recorded)")
+    add_viewer_arguments(parser)
     parser.set_defaults(run=run_command)
 
 
@@ -59,6 +61,9 @@ def run_command(args) -> int:
 
     check_output_file(args.trace, "--trace")
     check_output_file(args.rrd, "--rrd")
+    viewer = viewer_from_args(args)
+    if viewer is not None and not args.rrd:
+        raise ValueError("--spawn, --connect and --serve need --rrd FILE (the recording is also written there)")
     scenario = load_scenario_arg(args)
     params = load_preset(args.params)
     run = RunParams(max_steps=args.max_steps, arrival_distance=args.arrival_distance,
@@ -74,7 +79,8 @@ def run_command(args) -> int:
     if args.rrd:
         from pj_app.recording import write_twin_recording
 
-        write_twin_recording(args.rrd, scenario, result)
+        write_twin_recording(args.rrd, scenario, result, follow=args.context_hav, limit=params.jackknife.limit,
+                             viewer=viewer)
     if args.json:
         print(json.dumps(strict_json(result.summary), indent=2, allow_nan=False))
     else:
