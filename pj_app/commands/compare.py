@@ -18,7 +18,7 @@ import argparse
 import dataclasses
 import math
 
-from pj_app.commands import add_controller_arguments, controller_spec, default
+from pj_app.commands import add_controller_arguments, add_viewer_arguments, controller_spec, default, viewer_from_args
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
 SIMULATORS = ("twin", "actuated", "physics")
@@ -53,9 +53,11 @@ def register(subparsers) -> None:
                         help="longitudinal acceleration limit [m/s²] (default: the vehicle preset's; inf = none)")
     parser.add_argument("--steer-rate", type=float, default=None,
                         help="steering-rate limit [deg/s] (default: the vehicle preset's)")
-    parser.add_argument("--context-hav", type=int, default=0, help="HAV whose context maps are logged")
+    parser.add_argument("--context-hav", type=int, default=0,
+                        help="HAV the recording follows and opens on (every HAV's context maps are recorded)")
     parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
     add_video_arguments(parser)
+    add_viewer_arguments(parser)
     parser.set_defaults(run=run_command)
 
 
@@ -115,6 +117,9 @@ def run_command(args) -> int:
 
     controller = controller_spec(args)
     simulators = parse_simulators(args.simulators)
+    viewer = viewer_from_args(args)
+    if viewer is not None and args.no_recording:
+        raise ValueError("--spawn, --connect and --serve show the recording: drop --no-recording")
     scenario = scenarios.load(args.scenario)
     out = Path(args.out)
     check_writable(out)
@@ -138,7 +143,9 @@ def run_command(args) -> int:
     finally:
         if film is not None:
             film.close()
-    paths = write_comparison(result, out, recording=not args.no_recording)
+    paths = write_comparison(result, out, recording=not args.no_recording,
+                             recording_options={"follow": args.context_hav, "limit": params.jackknife.limit,
+                                                "viewer": viewer})
     if film is not None:
         paths["video"] = Path(args.video)
     print(format_comparison(result))
