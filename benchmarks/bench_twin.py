@@ -1,20 +1,32 @@
-"""Real-time factor of the kinematic twin (simulated s / wall s, one core), issue 2.
+"""Real-time factor of the kinematic twin (simulated s / wall s, one core), issues 2 and 11.
 
-    .venv/bin/python benchmarks/bench_twin.py [--steps 600] [--sizes 1,2,5,10,20] [--profile]
+    .venv/bin/python benchmarks/bench_twin.py [--steps 600] [--sizes 1,2,5,10,20] [--paths numpy,compiled]
+                                              [--repeats 3] [--profile]
 
 Each fleet is N_H HAVs with 8 trailers each (l0 = 6 m, lj = 5 m, d_i = 40 m), placed at random on a
 torus of density ρ = 0.12 with the scenario sampler, driving to their first goals. The paper's Python
-simulator ran at 1.95x real time; the issue asks for at least 100x with 10 HAVs. `--profile` adds
-where the time goes (wall-clock timers around each part of the control step).
+simulator ran at 1.95x real time; issue 2 asked for at least 100x with 10 HAVs, issue 11 for 200x with
+10 HAVs, 100x with 20 and 500x with one (first mark: 100x with 10).
+
+Both control paths are timed side by side in one process, interleaved (numpy, compiled, numpy, ...) so
+that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The
+compiled path (pj_core.kernels, numba) is selected with PJ_KERNELS per run. Its first call compiles the
+kernels, or loads them from numba's cache: that time is printed apart and not in the figures. The
+machine's load average is printed with the table. `--profile` adds where the time goes (wall-clock
+timers around each part of the control step), for each path.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import statistics
 import time
 
 import numpy as np
 
+from pj_core import kernels
+from pj_core.params import ControllerParams
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
 from pj_core.scenario_random import place_fleet
@@ -39,17 +51,45 @@ def measure(n: int, steps: int) -> dict:
             "ms_per_step": 1e3 * wall / result.summary["steps"]}
 
 
-def split(n: int, steps: int) -> dict[str, float]:
+def use_path(path: str) -> None:
+    """Select the control path of the twins built from now on (PJ_KERNELS, read when one is built)."""
+    os.environ[kernels.ENVIRONMENT] = path
+
+
+def first_call(path: str) -> float:
+    """Wall seconds of the first short run on `path`: for the compiled path the kernels' compilation or
+    their load from numba's cache (the first call in a process); measured before any timed run."""
+    use_path(path)
+    started = time.perf_counter()
+    measure(2, 3)
+    return time.perf_counter() - started
+
+
+def split(n: int, steps: int, path: str) -> dict[str, float]:
     """Microseconds per step spent in each part of a twin step (timers wrapped around the methods)."""
-    from pj_core import controller, run, twin
+    from pj_core import context_map, controller, run, twin
 
     spent: dict[str, float] = {}
-    patches = [(controller.PreventJack, "decide", "controller.decide (all)"),
-               (controller.PreventJack, "_follow", "  path following + replans"),
-               (controller, "plan", "    Dubins planning"),
-               (twin.kinematics, "step", "kinematics.step"),
-               (run.RunMonitor, "judge", "judging (safety, arrival)"),
-               (run.RunMonitor, "record", "trace")]
+    if path == "numpy":
+        patches = [(controller.PreventJack, "decide", "controller.decide (all)"),
+                   (controller.PreventJack, "_follow", "  path following + replans"),
+                   (controller, "plan", "    Dubins planning"),
+                   (context_map.Upsampler, "__call__", "  upsampling (matmul)"),
+                   (twin.kinematics, "step", "kinematics.step"),
+                   (run.RunMonitor, "judge", "judging (safety, arrival)"),
+                   (run.RunMonitor, "record", "trace")]
+    else:
+        patches = [(controller.PreventJack, "decide", "controller.decide (all)"),
+                   (kernels, "follow", "  kernels.follow"),
+                   (controller, "plan", "  Dubins planning"),
+                   (kernels, "sample_path", "  kernels.sample_path"),
+                   (kernels, "maps", "  kernels.maps"),
+                   (context_map.Upsampler, "__call__", "  upsampling (numpy matmul)"),
+                   (kernels, "select", "  kernels.select"),
+                   (kernels, "step", "kernels.step (eq. 1-2)"),
+                   (run.RunMonitor, "judge", "judging (safety, arrival)"),
+                   (kernels, "judge", "  kernels.judge"),
+                   (run.RunMonitor, "record", "trace")]
     originals = []
     for owner, name, label in patches:
         original = getattr(owner, name)
@@ -80,18 +120,46 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=600)
     parser.add_argument("--sizes", default="1,2,5,10,20")
+    parser.add_argument("--paths", default="numpy,compiled" if kernels.numba is not None else "numpy",
+                        help="control paths to time, among numpy and compiled (PJ_KERNELS)")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per size and path; the median is shown")
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
-    print(f"{'HAVs':>5} {'steps':>6} {'ms/step':>8} {'real-time factor':>17}")
+    paths = [p.strip() for p in args.paths.split(",")]
+    for path in paths:
+        if path not in ("numpy", "compiled"):
+            parser.error(f"--paths: each must be numpy or compiled; got {path!r}")
+        if path == "compiled" and kernels.numba is None:
+            parser.error("--paths compiled needs numba (pip install numba); it is not installed")
+    started = {path: first_call(path) for path in reversed(paths)}
+    for path in paths:
+        note = " (compiles the kernels, or loads them from numba's cache)" if path == "compiled" else ""
+        print(f"first call, {path}: {started[path]:.2f} s{note}")
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print(f"{'HAVs':>5} {'steps':>6} " + " ".join(f"{p + ' ms/step':>18} {p + ' x real time':>22}" for p in paths)
+          + ("   compiled / numpy" if len(paths) == 2 else ""))
     for n in sizes:
-        row = measure(n, args.steps)
-        print(f"{row['havs']:>5} {row['steps']:>6} {row['ms_per_step']:>8.3f} {row['rtf']:>16.0f}x")
+        rows: dict[str, list[dict]] = {path: [] for path in paths}
+        for _ in range(args.repeats):
+            for path in paths:
+                use_path(path)
+                rows[path].append(measure(n, args.steps))
+        medians = {path: statistics.median(r["ms_per_step"] for r in rows[path]) for path in paths}
+        steps = rows[paths[0]][0]["steps"]
+        dt = ControllerParams().dt
+        line = f"{n:>5} {steps:>6} " + " ".join(f"{medians[p]:>18.3f} {1e3 * dt / medians[p]:>21.0f}x" for p in paths)
+        if len(paths) == 2:
+            line += f"   {medians[paths[0]] / medians[paths[1]]:>15.1f}x"
+        print(line, flush=True)
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.profile:
         n = 10 if 10 in sizes else sizes[-1]
-        print(f"\nwhere the time goes, {n} HAVs (wall-clock timers around each part, per step):")
-        for part, share in split(n, args.steps).items():
-            print(f"{part:>28}: {share:7.0f} us")
+        for path in paths:
+            use_path(path)
+            print(f"\nwhere the time goes, {n} HAVs, {path} (wall-clock timers around each part, per step):")
+            for part, share in split(n, args.steps, path).items():
+                print(f"{part:>28}: {share:7.0f} us")
 
 
 if __name__ == "__main__":

@@ -47,6 +47,8 @@ from functools import cached_property
 
 import numpy as np
 
+from pj_core import kernels
+
 WORDS: tuple[str, ...] = ("LSL", "RSR", "LSR", "RSL", "LRL", "RLR")
 """The six Dubins words, in the order `plan_all` evaluates them."""
 
@@ -166,6 +168,9 @@ class DubinsPath:
         if not (isinstance(step, int | float) and math.isfinite(step) and step > 0):
             raise ValueError(f"step must be a finite sample spacing > 0 m; got {step!r}")
         n = max(1, math.ceil(self.length / step - 1e-9))
+        if kernels.enabled():  # the same samples, compiled (pj_core.kernels.sample_path)
+            return kernels.sample_path(np.asarray(self.segment_starts, dtype=float), np.asarray(self.turn_signs),
+                                       np.cumsum((0.0, *self.segment_lengths)), self.radius, self.length, n)
         s = np.linspace(0.0, self.length, n + 1)
         return np.column_stack([self.pose_at(s), s])
 

@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -111,11 +112,6 @@ class PathFollower:
         samples = path.sample(sample_step)
         self.samples = samples
         """(M, 4) path samples: x, y, Θ, s."""
-        self._xy = samples[:, 0] + 1j * samples[:, 1]  # complex positions: one subtraction, one abs
-        self._x_list = samples[:, 0].tolist()
-        self._y_list = samples[:, 1].tolist()
-        self._heading_list = samples[:, 2].tolist()
-        self._s_list = samples[:, 3].tolist()
         spacing = samples[1, 3] - samples[0, 3] if path.length > 0 else sample_step
         self._window = max(2, math.ceil(search_window / spacing) + 1)
         self._last = len(samples) - 1
@@ -124,7 +120,29 @@ class PathFollower:
                           for k in range(3)]
         self.index = 0
         """Index of the last nearest sample; the next search starts here."""
-        self._nearest_xy = (self._x_list[0], self._y_list[0])
+        self._nearest_xy = (float(samples[0, 0]), float(samples[0, 1]))
+
+    # The samples as complex numbers (one subtraction, one abs) and as lists for the scalar steps: made on
+    # the first `update`, not for a follower that only the compiled path reads (pj_core.compiled).
+    @cached_property
+    def _xy(self):
+        return self.samples[:, 0] + 1j * self.samples[:, 1]
+
+    @cached_property
+    def _x_list(self):
+        return self.samples[:, 0].tolist()
+
+    @cached_property
+    def _y_list(self):
+        return self.samples[:, 1].tolist()
+
+    @cached_property
+    def _heading_list(self):
+        return self.samples[:, 2].tolist()
+
+    @cached_property
+    def _s_list(self):
+        return self.samples[:, 3].tolist()
 
     def reset(self, index: int = 0) -> None:
         """Restart the nearest-point search at sample `index`."""

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from pj_core import budget, metrics
+from pj_core import budget, kernels, metrics
 from pj_core.checks import is_finite_number, require
 from pj_core.controller import Decision, Observation, PreventJack
 from pj_core.params import ControllerParams
@@ -134,6 +134,10 @@ class RunMonitor:
         self.paths: list[dict[str, Any]] = []
         self.steps = 0
         self.outcome = "livelock"
+        self.compiled = kernels.enabled()
+        """Judge the state with the compiled kernel (the same tests; PJ_KERNELS)."""
+        self._pairs: np.ndarray | None = None
+        self._events: np.ndarray | None = None
         self.started = time.perf_counter()
 
     @property
@@ -151,16 +155,20 @@ class RunMonitor:
         if self.record_trace:
             self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived,
                             decision.goal_steering, decision.evading)
-        self.counts["replans"] += int(decision.replanned.sum())
-        self.counts["rechecks"] += int(decision.rechecked_failed.sum())
-        for i in np.flatnonzero(decision.replanned):
-            self.events.append({"step": step, "hav": int(i), "event": "replan"})
-            follower = controller.followers[i]
-            if self.record_trace and follower is not None:
-                self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
-        for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
-            self.counts["blocked"] += 1
-            self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
+        # (each count and event list behind an any(): most steps have none of them)
+        if decision.replanned.any():
+            self.counts["replans"] += int(decision.replanned.sum())
+            for i in np.flatnonzero(decision.replanned):
+                self.events.append({"step": step, "hav": int(i), "event": "replan"})
+                follower = controller.followers[i]
+                if self.record_trace and follower is not None:
+                    self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
+        if decision.rechecked_failed.any():
+            self.counts["rechecks"] += int(decision.rechecked_failed.sum())
+        if decision.moving_blocked.any():
+            for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
+                self.counts["blocked"] += 1
+                self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
         self.was_blocked = decision.moving_blocked
         if self.wants_maps and decision.maps:
             i = self.context_hav
@@ -170,6 +178,8 @@ class RunMonitor:
 
     def judge(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
         """Book the step that led to `state` (driven: (H,) distance [m] each HAV covered in it)."""
+        if self.compiled:
+            return self._judge_compiled(step, state, decision, driven)
         dt, limit, world = self.params.dt, self.params.jackknife.limit, self.world
         self.steps = step
         self.distance += driven
@@ -181,17 +191,7 @@ class RunMonitor:
             self.counts["jackknife"] += 1
             self.events.append({"step": step, "hav": int(i), "event": "jackknife"})
         self.jackknifed = now_jackknifed
-        pairs = metrics.overlapping_pairs(state.rear_axle, self.radii, world)
-        for pair in sorted(pairs - self.overlapping):
-            self.counts["collision"] += 1
-            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "collision"})
-        self.overlapping = pairs
-        chains = metrics.chain_pairs(pairs, state.rear_axle, state.headings, state.lengths,
-                                     state.n_segments, world) if pairs else set()
-        for pair in sorted(chains - self.chained):
-            self.counts["chain"] += 1
-            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
-        self.chained = chains
+        self._book_overlaps(step, state, metrics.overlapping_pairs(state.rear_axle, self.radii, world))
 
         # Arrival and the next goal.
         goal = self.goals[:, self.stage]
@@ -203,6 +203,46 @@ class RunMonitor:
             self.events.append({"step": step, "hav": int(i), "event": f"arrived at goal {self.stage}"})
         self.arrived |= newly
         self.reached += newly
+        return self._next_goal_or_end(decision, bool((np.asarray(driven) > STANDSTILL_DISTANCE).any()))
+
+    def _judge_compiled(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
+        """`judge` with its arithmetic in one compiled kernel (pj_core.kernels.judge): the same bookings."""
+        world, n = self.world, len(self.arrived)
+        self.steps = step
+        if self._pairs is None:
+            self._pairs = np.empty((n * (n - 1) // 2, 2), dtype=np.int64)
+            self._events = np.empty((2, n), dtype=np.int64)
+        onsets, n_pairs, arrivals, moved = kernels.judge(
+            state.rear_axle, state.headings, state.valid, self.radii, self.goals, self.stage,
+            self.params.jackknife.limit, world.is_torus, float(world.size) if world.is_torus else 1.0,
+            self.run_params.arrival_distance, self.run_params.arrival_heading, np.asarray(driven, dtype=float),
+            self.params.dt, STANDSTILL_DISTANCE, self.distance, self.driving_time, self.arrived, self.reached,
+            self.jackknifed, self._events, self._pairs)
+        for i in self._events[0, :onsets].tolist():
+            self.counts["jackknife"] += 1
+            self.events.append({"step": step, "hav": i, "event": "jackknife"})
+        if n_pairs or self.overlapping:
+            self._book_overlaps(step, state, set(map(tuple, self._pairs[:n_pairs].tolist())))
+        for i in self._events[1, :arrivals].tolist():
+            self.events.append({"step": step, "hav": i, "event": f"arrived at goal {self.stage}"})
+        return self._next_goal_or_end(decision, moved)
+
+    def _book_overlaps(self, step: int, state: FleetState, pairs: set[tuple[int, int]]) -> None:
+        """Footprint overlap onsets, then chain (eq. 6) overlap onsets among the overlapping pairs."""
+        world = self.world
+        for pair in sorted(pairs - self.overlapping):
+            self.counts["collision"] += 1
+            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "collision"})
+        self.overlapping = pairs
+        chains = metrics.chain_pairs(pairs, state.rear_axle, state.headings, state.lengths,
+                                     state.n_segments, world) if pairs else set()
+        for pair in sorted(chains - self.chained):
+            self.counts["chain"] += 1
+            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
+        self.chained = chains
+
+    def _next_goal_or_end(self, decision: Decision, moved: bool) -> str | None:
+        """After the arrivals: the next goal for all, success, deadlock or None (the run goes on)."""
         if self.arrived.all():
             if self.stage + 1 < self.goals.shape[1]:
                 self.stage += 1
@@ -212,7 +252,7 @@ class RunMonitor:
             return self.outcome
         # Deadlock on physical motion: nobody moved more than STANDSTILL_DISTANCE (in the ideal twin the
         # same as every command v = 0: a moving command covers at least v^max / (n_v^int − 1) · Δt).
-        if not (np.asarray(driven) > STANDSTILL_DISTANCE).any() and decision.moving_blocked[~self.arrived].all():
+        if not moved and decision.moving_blocked[~self.arrived].all():
             self.outcome = "deadlock"
             return self.outcome
         return None

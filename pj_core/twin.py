@@ -8,7 +8,7 @@ the physics scene uses.
 
 from __future__ import annotations
 
-from pj_core import kinematics
+from pj_core import kernels, kinematics
 from pj_core.controller import PreventJack
 from pj_core.params import ControllerParams
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
@@ -26,6 +26,8 @@ class Twin:
         self.params = params or ControllerParams()
         self.run_params = run or RunParams()
         self.controller = PreventJack([h.geometry for h in scenario.havs], self.params, scenario.world)
+        self.compiled = kernels.enabled()
+        """Step eq. 1-2 with the compiled kernel (the same arithmetic, in place) instead of numpy (PJ_KERNELS)."""
 
     def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:
         """Simulate until success, deadlock or the step cap.
@@ -42,8 +44,11 @@ class Twin:
             if on_step is not None:
                 on_step(step, decision)
             monitor.record(step, state, decision, self.controller)
-            state.rear_axle, state.headings = kinematics.step(state.rear_axle, state.headings, state.lengths,
-                                                              decision.speed, decision.steering, dt)
+            if self.compiled:
+                kernels.step(state.rear_axle, state.headings, state.lengths, decision.speed, decision.steering, dt)
+            else:
+                state.rear_axle, state.headings = kinematics.step(state.rear_axle, state.headings, state.lengths,
+                                                                  decision.speed, decision.steering, dt)
             if monitor.judge(step + 1, state, decision, decision.speed * dt) is not None:
                 break
         return monitor.result(state, self.controller)

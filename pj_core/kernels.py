@@ -1,0 +1,714 @@
+"""Compiled kernels for the paper's baseline controller and the kinematic twin (numba, issue 11).
+
+The numpy code (`controller.py`, `behaviors/`, `kinematics.py`, `path_follow.py`, `run.py`) is the
+reference. Here the same arithmetic runs as loops compiled by numba (`njit(cache=True)`: compiled once,
+then read from numba's cache beside this file), one call per part of a control step instead of ~100
+small numpy calls:
+
+    follow        localize + pure pursuit + Stanley for every HAV (PathFollower.update)
+    sample_path   a Dubins path sampled every 0.1 m (DubinsPath.sample)
+    maps          gaps, rollouts, jackknife / collision danger, goal / evade / progress interest, merge
+    select        Algorithm 1's argmax, the danger re-check, the fallback grid action
+    step          one exact step of eq. 1-2 (kinematics.step)
+    judge         jackknife state, footprint overlaps, arrival (RunMonitor.judge)
+
+Bit for bit: every kernel does the reference's floating-point operations in the reference's order, so
+that a compiled run gives the same decisions and the same positions as a numpy run. numba does not
+contract a·b + c into a fused multiply-add (no fastmath), and its sin, cos, tan, exp, atan, atan2, hypot
+and sqrt are the C library's, which numpy's float64 loops match on x86-64 (tests/test_kernels.py checks
+it). Where numpy uses an implementation of its own, the numpy call stays: tanh (the straightening level),
+and the upsampling matmul (BLAS). One more is mimicked: numpy's SIMD |z| of a complex number (the path
+follower's nearest-sample search), `larger · sqrt(fma(ratio, ratio, 1))`; `cabs_variant()` finds which
+form this numpy uses on this machine. Sums over the fleet use numpy's pairwise summation (`_pairwise`).
+
+Which path runs: the environment variable PJ_KERNELS, read when a controller or twin is built:
+"auto" (default: compiled when numba is installed), "compiled" (an error without numba), "numpy".
+The compiled path covers the paper's controller (`ControllerParams.physical` None) without context maps
+(`decide(with_maps=False)`); everything else runs the numpy code.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+try:
+    import numba
+except ImportError:  # the numpy path works without it
+    numba = None
+
+ENVIRONMENT = "PJ_KERNELS"
+"""Environment variable that picks the path: "auto" (default), "compiled" or "numpy"."""
+
+MODES = ("auto", "compiled", "numpy")
+
+
+def mode() -> str:
+    """The requested path, from PJ_KERNELS; a bad value is a one-line error."""
+    value = os.environ.get(ENVIRONMENT, "auto").strip().lower() or "auto"
+    if value not in MODES:
+        raise ValueError(f"{ENVIRONMENT} must be one of {MODES}; got {os.environ.get(ENVIRONMENT)!r}")
+    if value == "compiled" and numba is None:
+        raise ValueError(f"{ENVIRONMENT}=compiled needs numba (pip install numba); it is not installed")
+    return value
+
+
+def enabled() -> bool:
+    """True when the compiled kernels run (PJ_KERNELS and whether numba is installed)."""
+    return mode() != "numpy" and numba is not None
+
+
+if numba is not None:
+    from llvmlite import ir
+    from numba import types
+    from numba.extending import intrinsic
+
+    _jit = numba.njit(cache=True)
+
+    @intrinsic
+    def _fma(typingctx, a, b, c):
+        """a·b + c rounded once (llvm.fma), as numpy's SIMD loops compute it."""
+        signature = types.float64(types.float64, types.float64, types.float64)
+
+        def codegen(context, builder, sig, args):
+            double = ir.DoubleType()
+            function = builder.module.declare_intrinsic("llvm.fma", [double],
+                                                        ir.FunctionType(double, [double, double, double]))
+            return builder.call(function, args)
+
+        return signature, codegen
+else:  # never called: enabled() is False
+    def _jit(function):
+        return function
+
+    def _fma(a, b, c):
+        return a * b + c
+
+
+_INF = math.inf
+_TWO_PI = 2 * np.pi
+_EPS = float(np.finfo(float).eps)
+
+
+# -- elementary operations, as numpy does them --------------------------------------------------------
+@_jit
+def _wrap(angle):
+    """(angle + π) % 2π − π, vehicle.wrap_angle."""
+    return (angle + np.pi) % (2 * np.pi) - np.pi
+
+
+@_jit
+def _image(d, torus, size):
+    """World.displacement's minimum image of one coordinate difference."""
+    if torus:
+        return d - size * np.rint(d / size)
+    return d
+
+
+@_jit
+def _cabs(re, im, variant):
+    """numpy's |re + i·im|: 0 = SIMD with fma, 1 = SIMD without fma, 2 = hypot."""
+    if variant == 2:
+        return math.hypot(re, im)
+    re, im = abs(re), abs(im)
+    if re == _INF or im == _INF:
+        return _INF
+    larger = re if re > im else im
+    smaller = im if im < re else re
+    ratio = 0.0 if (larger == 0.0 or smaller == _INF) else smaller / larger
+    if variant == 0:
+        return math.sqrt(_fma(ratio, ratio, 1.0)) * larger
+    return math.sqrt(ratio * ratio + 1.0) * larger
+
+
+@_jit
+def _block(values, start, n):
+    """numpy's pairwise sum of values[start:start + n] for n <= 128: eight running sums, then the rest."""
+    if n < 8:
+        total = 0.0
+        for i in range(n):
+            total += values[start + i]
+        return total
+    r0, r1, r2, r3 = values[start], values[start + 1], values[start + 2], values[start + 3]
+    r4, r5, r6, r7 = values[start + 4], values[start + 5], values[start + 6], values[start + 7]
+    i = 8
+    while i < n - (n % 8):
+        r0 += values[start + i]
+        r1 += values[start + i + 1]
+        r2 += values[start + i + 2]
+        r3 += values[start + i + 3]
+        r4 += values[start + i + 4]
+        r5 += values[start + i + 5]
+        r6 += values[start + i + 6]
+        r7 += values[start + i + 7]
+        i += 8
+    total = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        total += values[start + i]
+        i += 1
+    return total
+
+
+@_jit
+def _pairwise(values, start, n):
+    """numpy's pairwise sum of values[start:start + n] (np.add.reduce over a contiguous axis).
+
+    Above 128 values numpy sums two halves (the first a multiple of 8 long) recursively; the recursion
+    is walked here with explicit stacks (numba's cache does not keep recursive functions).
+    """
+    if n <= 128:
+        return _block(values, start, n)
+    node_start = np.empty(64, dtype=np.int64)
+    node_size = np.empty(64, dtype=np.int64)
+    node_phase = np.zeros(64, dtype=np.int64)
+    sums = np.empty(64)
+    top, depth = 0, 0
+    node_start[0], node_size[0] = start, n
+    while top >= 0:
+        first, size = node_start[top], node_size[top]
+        half = size // 2
+        half -= half % 8
+        if size <= 128:
+            sums[depth] = _block(values, first, size)
+            depth += 1
+            top -= 1
+        elif node_phase[top] == 0:
+            node_phase[top] = 1
+            top += 1
+            node_start[top], node_size[top], node_phase[top] = first, half, 0
+        elif node_phase[top] == 1:
+            node_phase[top] = 2
+            top += 1
+            node_start[top], node_size[top], node_phase[top] = first + half, size - half, 0
+        else:
+            depth -= 1
+            sums[depth - 1] = sums[depth - 1] + sums[depth]
+            top -= 1
+    return sums[0]
+
+
+@_jit
+def _sinc_half(angle):
+    """kinematics._sinc_half: np.sinc(angle / 2π) = sin(y) / y, y = π·(angle / 2π) (eps at 0)."""
+    y = np.pi * (angle / (2 * np.pi))
+    if y == 0.0:
+        y = _EPS
+    return math.sin(y) / y
+
+
+# -- eq. 1-2: one step ---------------------------------------------------------------------------------
+@_jit
+def _trailer_rates(headings, speed, inverse_lengths, out):
+    """kinematics._trailer_rates for one HAV: out[j-1] = Θ̇_j, j = 1..N."""
+    n = headings.shape[0] - 1
+    product = 1.0
+    towing = speed
+    for j in range(n):
+        delta = headings[j + 1] - headings[j]
+        if j > 0:
+            towing = speed * product
+        product = product * math.cos(delta) if j > 0 else math.cos(delta)
+        out[j] = -towing * inverse_lengths[j] * math.sin(delta)
+
+
+@_jit
+def _headings_step(headings, lengths, speed, steering, dt, out, work):
+    """Headings after one RK4 step of kinematics.step (one sub-step) for one HAV and action.
+
+    headings, lengths, out: (N+1,); work: (6, N+1) scratch.
+    """
+    n = headings.shape[0] - 1
+    curvature = math.tan(steering) / lengths[0]
+    truck_rate = speed * curvature
+    inverse = work[0]
+    for j in range(n):
+        inverse[j] = 1.0 / lengths[j + 1]
+    k1, k2, k3, k4, state = work[1], work[2], work[3], work[4], work[5]
+    h = dt / 1
+    _trailer_rates(headings, speed, inverse, k1)
+    half = h / 2
+    state[0] = headings[0] + half * truck_rate
+    for j in range(n):
+        state[j + 1] = headings[j + 1] + half * k1[j]
+    _trailer_rates(state, speed, inverse, k2)
+    state[0] = headings[0] + half * truck_rate
+    for j in range(n):
+        state[j + 1] = headings[j + 1] + half * k2[j]
+    _trailer_rates(state, speed, inverse, k3)
+    state[0] = headings[0] + h * truck_rate
+    for j in range(n):
+        state[j + 1] = headings[j + 1] + h * k3[j]
+    _trailer_rates(state, speed, inverse, k4)
+    sixth = h / 6
+    out[0] = headings[0] + sixth * (6 * truck_rate)
+    for j in range(n):
+        out[j + 1] = headings[j + 1] + sixth * (k1[j] + 2 * (k2[j] + k3[j]) + k4[j])
+
+
+@_jit
+def step(rear_axle, headings, lengths, speed, steering, dt):
+    """kinematics.step for a fleet, in place: rear_axle (H, 2) and headings (H, S) are overwritten.
+
+    lengths (H, S) [m]; speed v0, steering φ (H,); dt [s]. Each HAV's new state depends only on its own.
+    """
+    work = np.empty((6, headings.shape[1]))
+    for i in range(headings.shape[0]):
+        curvature = math.tan(steering[i]) / lengths[i, 0]
+        distance = speed[i] * dt
+        turn = curvature * distance
+        chord = distance * _sinc_half(turn)
+        middle = headings[i, 0] + turn / 2
+        rear_axle[i, 0] = rear_axle[i, 0] + chord * math.cos(middle)
+        rear_axle[i, 1] = rear_axle[i, 1] + chord * math.sin(middle)
+        _headings_step(headings[i], lengths[i], speed[i], steering[i], dt, headings[i], work)
+
+
+# -- Dubins paths and the path follower -----------------------------------------------------------------
+@_jit
+def sample_path(starts, signs, bounds, radius, length, n):
+    """DubinsPath.sample: (n + 1, 4) rows x, y, Θ, s at s = linspace(0, length, n + 1).
+
+    starts: (4, 3) segment start poses and the end pose; signs: (3,) σ; bounds: (4,) cumulative lengths.
+    """
+    out = np.empty((n + 1, 4))
+    spacing = length / n
+    for i in range(n + 1):
+        if spacing == 0.0:
+            s = (i / n) * length + 0.0
+        else:
+            s = i * spacing + 0.0
+        if i == n:
+            s = length
+        segment = (1 if s >= bounds[1] else 0) + (1 if s >= bounds[2] else 0)
+        clipped = min(max(s, 0.0), length)
+        u = clipped - bounds[segment]
+        sign = signs[segment]
+        x0, y0, heading0 = starts[segment, 0], starts[segment, 1], starts[segment, 2]
+        heading = heading0 + sign * u / radius
+        if sign != 0:
+            out[i, 0] = x0 + sign * radius * (math.sin(heading) - math.sin(heading0))
+            out[i, 1] = y0 - sign * radius * (math.cos(heading) - math.cos(heading0))
+        else:
+            out[i, 0] = x0 + u * math.cos(heading0)
+            out[i, 1] = y0 + u * math.sin(heading0)
+        out[i, 2] = heading
+        out[i, 3] = s
+    return out
+
+
+PATH_WIDTH = 23
+"""Columns of a packed path row (`pack_path`): segment starts and end pose (4 × 3), turn signs σ (3),
+cumulative segment lengths (4), R, length, the follower's 2 l0 / l_C and its heading-reference offset."""
+
+
+def pack_path(follower) -> np.ndarray:
+    """A PathFollower's path as one row of `PATH_WIDTH` floats (the values the follower itself uses)."""
+    path = follower.path
+    row = np.empty(PATH_WIDTH)
+    row[0:12] = np.asarray(path.segment_starts, dtype=float).ravel()
+    row[12:15] = path.turn_signs
+    row[15:19] = np.cumsum((0.0, *path.segment_lengths))
+    row[19], row[20] = path.radius, path.length
+    row[21] = follower._pursuit_gain
+    row[22] = follower._chord_offset if follower._chord_offset is not None else follower.lookahead_distance
+    return row
+
+
+@_jit
+def _pose_at(s, path):
+    """PathFollower.pose_at on a packed path row: the pose at arc length s, straight beyond both ends."""
+    radius, length = path[19], path[20]
+    if s <= 0.0:
+        x0, y0, heading0 = path[0], path[1], path[2]
+        return x0 + s * math.cos(heading0), y0 + s * math.sin(heading0), heading0
+    for k in range(3):
+        if s <= path[16 + k]:
+            u = s - path[15 + k]
+            x0, y0, heading0 = path[3 * k], path[3 * k + 1], path[3 * k + 2]
+            sign = path[12 + k]
+            if sign == 0.0:
+                return x0 + u * math.cos(heading0), y0 + u * math.sin(heading0), heading0
+            heading = heading0 + sign * u / radius
+            return (x0 + sign * radius * (math.sin(heading) - math.sin(heading0)),
+                    y0 - sign * radius * (math.cos(heading) - math.cos(heading0)), heading)
+    x0, y0, heading0 = path[9], path[10], path[11]
+    u = s - length
+    return x0 + u * math.cos(heading0), y0 + u * math.sin(heading0), heading0
+
+
+# Scalar parameters of the controller kernels, one float array (`CompiledDecide.config`), by position:
+DT, LIMIT, COLLISION_LOOKAHEAD, BAND, EXPONENT, EVADE_LOOKAHEAD = range(6)
+SIGMA_PHI, SIGMA_V, V_MAX, PERIOD, INCREMENT = range(6, 11)
+W_GOAL, W_STRAIGHTEN, W_EVADE, W_PROGRESS, THRESHOLD, TORUS, SIZE, CELL, PHI_MAX, REPLAN, STANLEY = range(11, 22)
+VARIANT, NORMALIZE, CONFIG_SIZE = 22, 23, 24
+# Rows of the per-step (H,) outputs: floats (5, H) and flags (7, H).
+SPEED, STEERING, TARGET, CROSS_TRACK, HEADING_ERROR = range(5)
+REPLANNED, FAILED, EVADING, MOVING_BLOCKED, NEW_GOAL, REPLAN_NEEDED, NEAR = range(7)
+# Columns of the followers' int state (H, 4).
+OFFSET, COUNT, WINDOW, INDEX = range(4)
+
+
+@_jit
+def follow(rows, positions, headings, samples, paths, state, nearest, planned_goal, goal_index, config, final,
+           floats, flags):
+    """PathFollower.localize + update for HAVs `rows`: φ_C, e_P, e_H into floats; flags NEW_GOAL (a HAV
+    whose goal has no path yet: skipped, the caller plans it) and, unless `final`, REPLAN_NEEDED (|e_P| >
+    e_P^max or past the path's end).
+
+    samples: (M_total, 4) every HAV's path samples, HAV i's at state[i, OFFSET] : + state[i, COUNT];
+    paths: (H, PATH_WIDTH) packed paths; state[:, INDEX], nearest: the last nearest sample and foot point.
+    """
+    torus, size, variant = config[TORUS] != 0, config[SIZE], int(config[VARIANT])
+    phi_max, stanley_gain = config[PHI_MAX], config[STANLEY]
+    for i in rows:
+        if planned_goal[i] != goal_index[i]:
+            flags[NEW_GOAL, i] = True
+            continue
+        x, y = positions[i, 0], positions[i, 1]
+        if torus:
+            x_ref, y_ref = nearest[i, 0], nearest[i, 1]
+            dx, dy = x - x_ref, y - y_ref
+            x = x_ref + dx - size * np.rint(dx / size)
+            y = y_ref + dy - size * np.rint(dy / size)
+        heading = headings[i, 0]
+        path = paths[i]
+        base, last = state[i, OFFSET], state[i, COUNT] - 1
+        first = state[i, INDEX]
+        stop = min(first + state[i, WINDOW], last + 1)
+        k = first
+        best = _cabs(samples[base + first, 0] - x, samples[base + first, 1] - y, variant)
+        for m in range(first + 1, stop):
+            distance = _cabs(samples[base + m, 0] - x, samples[base + m, 1] - y, variant)
+            if distance < best:
+                best, k = distance, m
+        state[i, INDEX] = k
+        theta_k = samples[base + k, 2]
+        along = math.cos(theta_k) * (x - samples[base + k, 0]) + math.sin(theta_k) * (y - samples[base + k, 1])
+        s_c = samples[base + k, 3] + along
+        s_low = samples[base + k - 1, 3] if k > 0 else -_INF
+        s_high = samples[base + k + 1, 3] if k < last else _INF
+        if s_low > s_c:
+            s_c = s_low
+        if s_high < s_c:
+            s_c = s_high
+        x_c, y_c, theta_c = _pose_at(s_c, path)
+        nearest[i, 0], nearest[i, 1] = x_c, y_c
+        error = -math.sin(theta_c) * (x - x_c) + math.cos(theta_c) * (y - y_c)
+        reference = _pose_at(s_c + path[22], path)[2]
+        angle = (reference - heading + math.pi) % (2 * math.pi) - math.pi
+        steering = math.atan(path[21] * angle) + -math.atan(stanley_gain * error)
+        if -phi_max > steering:
+            steering = -phi_max
+        if phi_max < steering:
+            steering = phi_max
+        floats[TARGET, i], floats[CROSS_TRACK, i], floats[HEADING_ERROR, i] = steering, error, angle
+        if not final:
+            flags[REPLAN_NEEDED, i] = abs(error) > config[REPLAN] or s_c > path[20]
+
+
+# -- the context maps and Algorithm 1 --------------------------------------------------------------------
+@_jit
+def _jackknife_near(headings, valid, bound, limit):
+    """behaviors.jackknife.can_reach_limit for one HAV."""
+    for j in range(valid.shape[0]):
+        if valid[j] and abs(_wrap(headings[j + 1] - headings[j])) + bound[j] > limit:
+            return True
+    return False
+
+
+@_jit
+def _jackknifes(headings, lengths, valid, speed, steering, dt, limit, after, work):
+    """behaviors.jackknife.jackknife_danger of one action after one step: True if some |δ_j| > limit."""
+    _headings_step(headings, lengths, speed, steering, dt, after, work)
+    for j in range(valid.shape[0]):
+        if valid[j] and abs(_wrap(after[j + 1] - after[j])) > limit:
+            return True
+    return False
+
+
+@_jit
+def _penalty(gap, band, exponent):
+    """behaviors.evade.separation_penalty of one separation g [m]."""
+    inside = min(max(1.0 - gap / band, 0.0), 1.0) ** exponent
+    return 1.0 if gap < 0 else inside
+
+
+@_jit
+def _collisions(own, xs, ys, positions, radii, torus, size):
+    """behaviors.collision.collision_danger of one rollout (samples xs, ys): HAVs whose footprint it enters."""
+    hits = 0
+    for h in range(positions.shape[0]):
+        if h == own:
+            continue
+        reach = radii[own] + radii[h]
+        for s in range(xs.shape[0]):
+            dx = _image(positions[h, 0] - xs[s], torus, size)
+            dy = _image(positions[h, 1] - ys[s], torus, size)
+            if math.hypot(dx, dy) <= reach:
+                hits += 1
+                break
+    return float(hits)
+
+
+@_jit
+def maps(index, positions, headings, lengths, valid, radii, step_bound, standstill, tanh_values, straighten,
+         local_rollouts, speeds, steerings, config, floats, flags, filtered, blocked):
+    """Steps 2-4 of PreventJack.decide up to Algorithm 1's filtered interest C_F (before upsampling).
+
+    index: (k,) active HAVs; headings (H, ≥S); lengths (H, S); valid, step_bound (H, S − 1); standstill
+    n_standstill (H,); tanh_values (k, N): numpy's tanh of `straighten_argument`; straighten (H, N + 1):
+    the weights j^−0.2 on real joints and their sum; local_rollouts (H, n_φ, K + 1, 2): the controller's
+    arc samples in the truck frame; floats[TARGET]: φ_C. Writes filtered[:k], blocked[:k] (k, n_v, n_φ)
+    and flags[NEAR]; returns may_collide.
+    """
+    dt, limit, threshold = config[DT], config[LIMIT], config[THRESHOLD]
+    band, exponent = config[BAND], config[EXPONENT]
+    torus, size = config[TORUS] != 0, config[SIZE]
+    k_count, count = index.shape[0], positions.shape[0]
+    n_v, n_phi = speeds.shape[0], steerings.shape[0]
+    n_segments = lengths.shape[1]
+    n_samples = local_rollouts.shape[2] - 1
+    # current separations g = ‖p_i − p_h‖ − d_{i,h} (PreventJack._gaps), inf to oneself
+    gap = np.empty((k_count, count))
+    may_collide, may_evade = False, False
+    for r in range(k_count):
+        i = index[r]
+        near = False
+        for h in range(count):
+            dx = _image(positions[h, 0] - positions[i, 0], torus, size)
+            dy = _image(positions[h, 1] - positions[i, 1], torus, size)
+            value = _INF if h == i else math.hypot(dx, dy) - (radii[i] + radii[h])
+            gap[r, h] = value
+            may_collide |= value <= config[COLLISION_LOOKAHEAD]
+            near |= value < band + config[EVADE_LOOKAHEAD]
+        flags[NEAR, i] = near
+        may_evade |= near
+
+    # jackknife prevention: one step of every action, only where a joint can reach the limit
+    jack = np.zeros((k_count, n_v * n_phi), dtype=np.bool_)
+    after = np.empty(n_segments)
+    work = np.empty((6, n_segments))
+    for r in range(k_count):
+        i = index[r]
+        if _jackknife_near(headings[i, :n_segments], valid[i], step_bound[i], limit):
+            for m in range(n_v):
+                for q in range(n_phi):
+                    jack[r, m * n_phi + q] = _jackknifes(headings[i, :n_segments], lengths[i], valid[i], speeds[m],
+                                                         steerings[q], dt, limit, after, work)
+
+    # collision prevention and evade attraction along the steering rollouts (shared by every v > 0)
+    collision = np.zeros((k_count, n_phi))
+    endpoint_interest = np.ones((k_count, n_phi))
+    standing = np.ones(k_count)
+    penalty = np.empty(count)
+    xs, ys = np.empty(n_samples), np.empty(n_samples)
+    if may_collide or may_evade:
+        for r in range(k_count):
+            i = index[r]
+            cos, sin = math.cos(headings[i, 0]), math.sin(headings[i, 0])
+            for q in range(n_phi):
+                for s in range(n_samples):
+                    lx, ly = local_rollouts[i, q, s, 0], local_rollouts[i, q, s, 1]
+                    xs[s] = positions[i, 0] + cos * lx - sin * ly
+                    ys[s] = positions[i, 1] + sin * lx + cos * ly
+                if may_collide:
+                    collision[r, q] = _collisions(i, xs, ys, positions, radii, torus, size)
+                if may_evade:
+                    lx, ly = local_rollouts[i, q, n_samples, 0], local_rollouts[i, q, n_samples, 1]
+                    x = positions[i, 0] + cos * lx - sin * ly
+                    y = positions[i, 1] + sin * lx + cos * ly
+                    for h in range(count):
+                        dx = _image(positions[h, 0] - x, torus, size)
+                        dy = _image(positions[h, 1] - y, torus, size)
+                        penalty[h] = _penalty(math.hypot(dx, dy) - (radii[i] + radii[h]), band, exponent)
+                    penalty[i] = 0.0
+                    endpoint_interest[r, q] = max(0.0, 1.0 - _pairwise(penalty, 0, count))
+            if may_evade:
+                for h in range(count):
+                    penalty[h] = _penalty(gap[r, h], band, exponent)
+                standing[r] = max(0.0, 1.0 - _pairwise(penalty, 0, count))
+
+    # the six maps, merged (Algorithm 1): B = OR(C_D > ε_D), C_F = (1 − B) ⊙ Σ w C_I
+    w_goal, w_straighten = config[W_GOAL], config[W_STRAIGHTEN]
+    w_evade, w_progress = config[W_EVADE], config[W_PROGRESS]
+    sigma_phi, sigma_v, v_max = config[SIGMA_PHI], config[SIGMA_V], config[V_MAX]
+    period = np.int64(config[PERIOD])
+    n_joints = tanh_values.shape[1]
+    terms = np.empty(n_joints)
+    for r in range(k_count):
+        i = index[r]
+        level = (standstill[i] // period) * config[INCREMENT]
+        # straightening_level: I_J = Σ_j j^−0.2 (1 + tanh(0.5 − 2 cos δ_j)), normalized by 2 Σ_j j^−0.2
+        for j in range(n_joints):
+            terms[j] = straighten[i, j] * (1.0 + tanh_values[r, j])
+        straight_level = _pairwise(terms, 0, n_joints)
+        if config[NORMALIZE] != 0:
+            straight_level = straight_level / (2.0 * straighten[i, n_joints])
+        target = floats[TARGET, i]
+        for m in range(n_v):
+            speed_term = ((speeds[m] - v_max) / sigma_v) ** 2
+            moving = speeds[m] > 0
+            for q in range(n_phi):
+                steering_term = ((steerings[q] - target) / sigma_phi) ** 2
+                goal = math.exp(-0.5 * (steering_term + speed_term))
+                straighten_value = straight_level if abs(steerings[q]) < 1e-12 else 0.0
+                evade = endpoint_interest[r, q] if moving else standing[r]
+                progress = level if moving else 0.0
+                danger = collision[r, q] if moving else 0.0
+                merged = 0 + w_goal * goal
+                merged = merged + w_straighten * straighten_value
+                merged = merged + w_evade * evade
+                merged = merged + w_progress * progress
+                block = (1.0 if jack[r, m * n_phi + q] else 0.0) > threshold or danger > threshold
+                blocked[r, m, q] = block
+                filtered[r, m, q] = 0.0 if block else merged
+    return may_collide
+
+
+@_jit
+def straighten_argument(index, headings, out):
+    """out[:k] = 0.5 − 2 cos δ_j of HAVs `index`, (k, N): the argument of the straightening level's tanh."""
+    for r in range(index.shape[0]):
+        i = index[r]
+        for j in range(out.shape[1]):
+            out[r, j] = 0.5 - 2.0 * math.cos(_wrap(headings[i, j + 1] - headings[i, j]))
+
+
+@_jit
+def _argmax_prefer_fast(values, r):
+    """context_map.argmax_prefer_fast of map r: the first maximum scanning speeds from the fastest."""
+    p_count, q_count = values.shape[1], values.shape[2]
+    best_p, best_q, best = p_count - 1, 0, values[r, p_count - 1, 0]
+    for p in range(p_count - 1, -1, -1):
+        for q in range(q_count):
+            if values[r, p, q] > best:
+                best, best_p, best_q = values[r, p, q], p, q
+    return best_p, best_q
+
+
+@_jit
+def select(index, active, fine, filtered, blocked, may_collide, positions, headings, lengths, valid, radii,
+           step_bound, speeds, steerings, fine_speeds, fine_steerings, collision_distances, config, floats, flags,
+           out_blocked):
+    """Step 4's argmax and step 5 of PreventJack.decide: the executed action of every active HAV.
+
+    fine: (k, n_v^int, n_φ^int) upsampled C_F; filtered, blocked: `maps`' (k, n_v, n_φ). Writes floats
+    SPEED, STEERING, flags FAILED, EVADING, MOVING_BLOCKED and out_blocked (H, n_v, n_φ); inactive HAVs
+    keep their zeros.
+    """
+    dt, limit, threshold, cell = config[DT], config[LIMIT], config[THRESHOLD], config[CELL]
+    torus, size = config[TORUS] != 0, config[SIZE]
+    n_segments = lengths.shape[1]
+    n_v, n_phi = speeds.shape[0], steerings.shape[0]
+    after = np.empty(n_segments)
+    work = np.empty((6, n_segments))
+    n_samples = collision_distances.shape[0]
+    xs, ys = np.empty(n_samples), np.empty(n_samples)
+    masked = np.empty((1, n_v, n_phi))
+    for r in range(index.shape[0]):
+        i = index[r]
+        p, q = _argmax_prefer_fast(fine, r)
+        speed, steering = fine_speeds[p], fine_steerings[q]
+        all_blocked, all_moving_blocked = True, True
+        for m in range(n_v):
+            for n in range(n_phi):
+                all_blocked &= blocked[r, m, n]
+                if speeds[m] > 0:
+                    all_moving_blocked &= blocked[r, m, n]
+                out_blocked[i, m, n] = blocked[r, m, n]
+                masked[0, m, n] = -_INF if blocked[r, m, n] else filtered[r, m, n]
+        flags[MOVING_BLOCKED, i] = all_moving_blocked and active[i]
+        # re-check the executed action against both danger behaviors
+        failed = False
+        if _jackknife_near(headings[i, :n_segments], valid[i], step_bound[i], limit):
+            failed = (1.0 if _jackknifes(headings[i, :n_segments], lengths[i], valid[i], speed, steering, dt, limit,
+                                         after, work) else 0.0) > threshold
+        if may_collide:
+            curvature = math.tan(steering) / lengths[i, 0]
+            for s in range(n_samples):
+                turn = curvature * collision_distances[s]
+                chord = collision_distances[s] * _sinc_half(turn)
+                middle = headings[i, 0] + turn / 2
+                xs[s] = positions[i, 0] + chord * math.cos(middle)
+                ys[s] = positions[i, 1] + chord * math.sin(middle)
+            failed |= speed > 0 and _collisions(i, xs, ys, positions, radii, torus, size) > threshold
+        if failed:
+            best_m, best_n = _argmax_prefer_fast(masked, 0)
+            speed, steering = speeds[best_m], steerings[best_n]
+        if all_blocked:
+            speed, steering = 0.0, 0.0
+        floats[SPEED, i], floats[STEERING, i], flags[FAILED, i] = speed, steering, failed
+        flags[EVADING, i] = flags[NEAR, i] and abs(steering - floats[TARGET, i]) > cell
+
+
+# -- the run judge ---------------------------------------------------------------------------------------
+@_jit
+def judge(rear_axle, headings, valid, radii, goals, stage, limit, torus, size, arrival_distance, arrival_heading,
+          driven, dt, standstill_distance, distance, driving_time, arrived, reached, jackknifed, events, pairs):
+    """RunMonitor.judge's arithmetic for the state after a step, in place.
+
+    Adds `driven` to distance and dt to the driving time of HAVs not arrived; writes jackknifed (H,)
+    (some |δ_j| > limit), the jackknife onsets (indices, events[0]), the footprint-overlapping pairs i < h
+    (pairs), the HAVs that arrive now (indices, events[1]: ‖p − goal‖ ≤ arrival_distance and |e_Θ| ≤
+    arrival_heading), marked in arrived and counted in reached. goals: (H, G, 3); stage: the goal index.
+    returns (onsets, pair count, arrivals, moved: some HAV drove more than standstill_distance).
+    """
+    count = rear_axle.shape[0]
+    moved = False
+    for i in range(count):
+        distance[i] = distance[i] + driven[i]
+        driving_time[i] = driving_time[i] + (0.0 if arrived[i] else dt)
+        moved |= driven[i] > standstill_distance
+    onsets = 0
+    for i in range(count):
+        now = False
+        for j in range(valid.shape[1]):
+            if valid[i, j] and abs(_wrap(headings[i, j + 1] - headings[i, j])) > limit:
+                now = True
+        if now and not jackknifed[i]:
+            events[0, onsets] = i
+            onsets += 1
+        jackknifed[i] = now
+    n_pairs = 0
+    for i in range(count):
+        for h in range(i + 1, count):
+            dx = _image(rear_axle[h, 0] - rear_axle[i, 0], torus, size)
+            dy = _image(rear_axle[h, 1] - rear_axle[i, 1], torus, size)
+            if math.hypot(dx, dy) <= radii[i] + radii[h]:
+                pairs[n_pairs, 0], pairs[n_pairs, 1] = i, h
+                n_pairs += 1
+    arrivals = 0
+    for i in range(count):
+        dx = _image(goals[i, stage, 0] - rear_axle[i, 0], torus, size)
+        dy = _image(goals[i, stage, 1] - rear_axle[i, 1], torus, size)
+        to_goal = math.sqrt(0.0 + dx * dx + dy * dy)
+        heading_error = abs(_wrap(headings[i, 0] - goals[i, stage, 2]))
+        if not arrived[i] and to_goal <= arrival_distance and heading_error <= arrival_heading:
+            events[1, arrivals] = i
+            arrivals += 1
+    for a in range(arrivals):
+        arrived[events[1, a]] = True
+        reached[events[1, a]] += 1
+    return onsets, n_pairs, arrivals, moved
+
+
+def cabs_variant() -> int:
+    """Which form of |z| numpy's complex absolute uses here (see `_cabs`); -1 if none matches."""
+    rng = np.random.default_rng(0)
+    z = rng.uniform(-50, 50, 4096) + 1j * rng.uniform(-50, 50, 4096)
+    z[:64] *= 1e-3
+    reference = np.abs(z)
+    for variant in (0, 1, 2):
+        if np.array_equal(_cabs_many(z.real.copy(), z.imag.copy(), variant), reference):
+            return variant
+    return -1
+
+
+@_jit
+def _cabs_many(re, im, variant):
+    out = np.empty(re.shape[0])
+    for i in range(re.shape[0]):
+        out[i] = _cabs(re[i], im[i], variant)
+    return out
