@@ -137,7 +137,7 @@ class CompiledDecide:
         self.owner = "compiled"
 
     # -- the step ------------------------------------------------------------------------------------
-    def _plan(self, obs, flags, row: int, final: bool) -> None:
+    def _plan(self, obs, flags, row: int, final: bool) -> int:
         """Plan the HAVs flagged in flags[row] (the controller's own `_plan`) and follow them again."""
         controller = self.controller
         rows = np.flatnonzero(flags[row])
@@ -146,8 +146,9 @@ class CompiledDecide:
             controller._plan(i, obs.rear_axle[i], float(obs.headings[i, 0]), obs.goals[i], int(obs.goal_index[i]))
             self._load(i)
         flags[kernels.REPLANNED, rows] = True
-        kernels.follow(rows, obs.rear_axle, obs.headings, self.samples, self.paths, self.state, self.nearest,
-                       controller.planned_goal, obs.goal_index, self.config, final, self._floats, flags)
+        return kernels.follow(rows, obs.rear_axle, obs.headings, self.samples, self.paths, self.state, self.nearest,
+                              controller.planned_goal, obs.goal_index, self.config, final, self._floats, flags,
+                              controller.standstill_steps, self._floats[0], False)
 
     def decide(self, obs) -> dict:
         """The fields of the step's `Decision` (what PreventJack.decide returns with with_maps=False)."""
@@ -155,19 +156,21 @@ class CompiledDecide:
         if self.owner != "compiled" or controller.followers is not self.followers:
             self._take_over()
         n = len(self.loaded)
-        index = np.flatnonzero(obs.active)
-        if controller.last_speed is not None:
-            controller.standstill_steps = np.where(controller.last_speed == 0, controller.standstill_steps + 1, 0)
+        index = obs.active.nonzero()[0]
         floats = self._floats = np.zeros((5, n))
         flags = np.zeros((7, n), dtype=bool)
         positions, headings = obs.rear_axle, obs.headings
 
-        # 1. path following: plan a new goal's path, replan past e_P^max or the path's end (once a step)
-        k.follow(index, positions, headings, self.samples, self.paths, self.state, self.nearest,
-                 controller.planned_goal, obs.goal_index, self.config, False, floats, flags)
-        if flags[k.NEW_GOAL].any():
-            self._plan(obs, flags, k.NEW_GOAL, final=False)
-        if flags[k.REPLAN_NEEDED].any():
+        # 1. n_standstill, then path following: plan a new goal's path, replan past e_P^max or the path's end
+        #    (at most once a step, as PreventJack._follow)
+        last_speed = controller.last_speed
+        code = k.follow(index, positions, headings, self.samples, self.paths, self.state, self.nearest,
+                        controller.planned_goal, obs.goal_index, self.config, False, floats, flags,
+                        controller.standstill_steps, floats[0] if last_speed is None else last_speed,
+                        last_speed is not None)
+        if code & 1:
+            code |= self._plan(obs, flags, k.NEW_GOAL, final=False)
+        if code & 2:
             self._plan(obs, flags, k.REPLAN_NEEDED, final=True)
 
         # 2-4. maps, merge (the straightening level's tanh and the upsampling in numpy)

@@ -352,19 +352,26 @@ OFFSET, COUNT, WINDOW, INDEX = range(4)
 
 @_jit
 def follow(rows, positions, headings, samples, paths, state, nearest, planned_goal, goal_index, config, final,
-           floats, flags):
+           floats, flags, standstill, last_speed, count_standstill):
     """PathFollower.localize + update for HAVs `rows`: φ_C, e_P, e_H into floats; flags NEW_GOAL (a HAV
     whose goal has no path yet: skipped, the caller plans it) and, unless `final`, REPLAN_NEEDED (|e_P| >
-    e_P^max or past the path's end).
+    e_P^max or past the path's end). With count_standstill first n_standstill += 1 where the last
+    executed speed is 0, else 0 (every HAV, in place, as PreventJack.decide does).
 
     samples: (M_total, 4) every HAV's path samples, HAV i's at state[i, OFFSET] : + state[i, COUNT];
     paths: (H, PATH_WIDTH) packed paths; state[:, INDEX], nearest: the last nearest sample and foot point.
+    returns 1 if some HAV needs a new goal's path, + 2 if some needs a replan.
     """
+    if count_standstill:
+        for i in range(standstill.shape[0]):
+            standstill[i] = standstill[i] + 1 if last_speed[i] == 0 else 0
     torus, size, variant = config[TORUS] != 0, config[SIZE], int(config[VARIANT])
     phi_max, stanley_gain = config[PHI_MAX], config[STANLEY]
+    code = 0
     for i in rows:
         if planned_goal[i] != goal_index[i]:
             flags[NEW_GOAL, i] = True
+            code |= 1
             continue
         x, y = positions[i, 0], positions[i, 1]
         if torus:
@@ -404,8 +411,10 @@ def follow(rows, positions, headings, samples, paths, state, nearest, planned_go
         if phi_max < steering:
             steering = phi_max
         floats[TARGET, i], floats[CROSS_TRACK, i], floats[HEADING_ERROR, i] = steering, error, angle
-        if not final:
-            flags[REPLAN_NEEDED, i] = abs(error) > config[REPLAN] or s_c > path[20]
+        if not final and (abs(error) > config[REPLAN] or s_c > path[20]):
+            flags[REPLAN_NEEDED, i] = True
+            code |= 2
+    return code
 
 
 # -- the context maps and Algorithm 1 --------------------------------------------------------------------
@@ -653,7 +662,7 @@ def judge(rear_axle, headings, valid, radii, goals, stage, limit, torus, size, a
     (some |δ_j| > limit), the jackknife onsets (indices, events[0]), the footprint-overlapping pairs i < h
     (pairs), the HAVs that arrive now (indices, events[1]: ‖p − goal‖ ≤ arrival_distance and |e_Θ| ≤
     arrival_heading), marked in arrived and counted in reached. goals: (H, G, 3); stage: the goal index.
-    returns (onsets, pair count, arrivals, moved: some HAV drove more than standstill_distance).
+    returns (onsets, pair count, arrivals, moved: some HAV drove more than standstill_distance, all arrived).
     """
     count = rear_axle.shape[0]
     moved = False
@@ -691,7 +700,7 @@ def judge(rear_axle, headings, valid, radii, goals, stage, limit, torus, size, a
     for a in range(arrivals):
         arrived[events[1, a]] = True
         reached[events[1, a]] += 1
-    return onsets, n_pairs, arrivals, moved
+    return onsets, n_pairs, arrivals, moved, arrived.all()
 
 
 def cabs_variant() -> int:

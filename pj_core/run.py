@@ -155,17 +155,17 @@ class RunMonitor:
         if self.record_trace:
             self.log.record(state, decision.speed, decision.steering, self.stage, self.arrived,
                             decision.goal_steering, decision.evading)
-        # (each count and event list behind an any(): most steps have none of them)
-        if decision.replanned.any():
+        # (each count and event list behind a count: most steps have none of them)
+        if np.count_nonzero(decision.replanned):
             self.counts["replans"] += int(decision.replanned.sum())
             for i in np.flatnonzero(decision.replanned):
                 self.events.append({"step": step, "hav": int(i), "event": "replan"})
                 follower = controller.followers[i]
                 if self.record_trace and follower is not None:
                     self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
-        if decision.rechecked_failed.any():
+        if np.count_nonzero(decision.rechecked_failed):
             self.counts["rechecks"] += int(decision.rechecked_failed.sum())
-        if decision.moving_blocked.any():
+        if np.count_nonzero(decision.moving_blocked):
             for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
                 self.counts["blocked"] += 1
                 self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
@@ -212,7 +212,7 @@ class RunMonitor:
         if self._pairs is None:
             self._pairs = np.empty((n * (n - 1) // 2, 2), dtype=np.int64)
             self._events = np.empty((2, n), dtype=np.int64)
-        onsets, n_pairs, arrivals, moved = kernels.judge(
+        onsets, n_pairs, arrivals, moved, all_arrived = kernels.judge(
             state.rear_axle, state.headings, state.valid, self.radii, self.goals, self.stage,
             self.params.jackknife.limit, world.is_torus, float(world.size) if world.is_torus else 1.0,
             self.run_params.arrival_distance, self.run_params.arrival_heading, np.asarray(driven, dtype=float),
@@ -225,7 +225,7 @@ class RunMonitor:
             self._book_overlaps(step, state, set(map(tuple, self._pairs[:n_pairs].tolist())))
         for i in self._events[1, :arrivals].tolist():
             self.events.append({"step": step, "hav": i, "event": f"arrived at goal {self.stage}"})
-        return self._next_goal_or_end(decision, moved)
+        return self._next_goal_or_end(decision, moved, all_arrived)
 
     def _book_overlaps(self, step: int, state: FleetState, pairs: set[tuple[int, int]]) -> None:
         """Footprint overlap onsets, then chain (eq. 6) overlap onsets among the overlapping pairs."""
@@ -241,9 +241,9 @@ class RunMonitor:
             self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
         self.chained = chains
 
-    def _next_goal_or_end(self, decision: Decision, moved: bool) -> str | None:
+    def _next_goal_or_end(self, decision: Decision, moved: bool, all_arrived: bool | None = None) -> str | None:
         """After the arrivals: the next goal for all, success, deadlock or None (the run goes on)."""
-        if self.arrived.all():
+        if self.arrived.all() if all_arrived is None else all_arrived:
             if self.stage + 1 < self.goals.shape[1]:
                 self.stage += 1
                 self.arrived[:] = False
