@@ -1,0 +1,185 @@
+"""The compiled kernels (pj_core.kernels, numba) against the numpy reference they replace (issue 11).
+
+The numpy path is the reference: on pinned scenarios a compiled run must end the same way, take the same
+decisions (every field of every step's `Decision`, bit for bit) and drive the same positions (within
+1e-9 m; the kernels do the reference's arithmetic in its order, so in practice they are equal). Each
+run picks its path with PJ_KERNELS; the suite also runs as a whole with PJ_KERNELS=numpy
+(`make test-numpy`), and without numba installed every kernel user falls back to numpy.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from pj_core import compiled, kernels
+from pj_core.controller import Decision, PreventJack
+from pj_core.dubins import plan
+from pj_core.params import ControllerParams, load_preset
+from pj_core.run import RunParams
+from pj_core.scenario import HAVTask, Scenario
+from pj_core.scenario_random import random_scenario
+from pj_core.twin import Twin
+from pj_core.vehicle import HAVGeometry
+from pj_core.world import World
+
+needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the numpy path runs")
+
+POSITION_TOLERANCE = 1e-9
+"""[m] The issue's bound on compiled against numpy positions."""
+
+DECISION_FIELDS = ("speed", "steering", "blocked", "moving_blocked", "replanned", "rechecked_failed",
+                   "cross_track_error", "heading_error", "goal_steering", "evading")
+
+
+def head_on() -> Scenario:
+    """Two HAVs driving at each other on the plane: collision prevention, evasion and the re-check."""
+    geometry = HAVGeometry((4.0, 5.0, 5.0))
+    return Scenario(world=World(), havs=(HAVTask(geometry, (0.0, 0.0, 0.0), ((80.0, 0.5, 0.0),)),
+                                         HAVTask(geometry, (80.0, 0.0, math.pi), ((0.0, -0.5, math.pi),))))
+
+
+def sharp_turn() -> Scenario:
+    """One HAV with many short trailers asked to turn back: jackknife prevention near the limit."""
+    geometry = HAVGeometry((3.0,) + (2.0,) * 8)
+    return Scenario(world=World(), havs=(HAVTask(geometry, (0.0, 0.0, 0.0), ((-5.0, 10.0, math.pi),)),))
+
+
+PINNED = {
+    "torus, 4 HAVs": (lambda: random_scenario(4, 0.12, seed=3), None, 500),
+    "torus, 8 HAVs": (lambda: random_scenario(8, 0.12, seed=7), None, 300),
+    "torus, 10 HAVs at 20 %": (lambda: random_scenario(10, 0.2, seed=2), None, 800),
+    "plane, head on": (head_on, None, 600),
+    "plane, sharp turn": (sharp_turn, None, 600),
+    "torus, 3 HAVs, tuned preset": (lambda: random_scenario(3, 0.12, seed=5), "tuned", 400),
+    "torus, 3 HAVs, paper-eq7 preset": (lambda: random_scenario(3, 0.12, seed=2), "paper-eq7", 400),
+}
+
+
+def run_on(path: str, monkeypatch, make_scenario, preset, steps, context_hav=None):
+    """One twin run on `path` (PJ_KERNELS), with every step's decision."""
+    monkeypatch.setenv(kernels.ENVIRONMENT, path)
+    params = load_preset(preset) if preset else ControllerParams()
+    twin = Twin(make_scenario(), params, RunParams(max_steps=steps))
+    decisions: list[Decision] = []
+    result = twin.run(on_step=lambda step, decision: decisions.append(decision), context_hav=context_hav)
+    return twin, result, decisions
+
+
+def assert_same_runs(reference, candidate):
+    (_, expected, expected_decisions), (_, result, decisions) = reference, candidate
+    assert result.outcome == expected.outcome
+    assert result.summary["steps"] == expected.summary["steps"]
+    assert result.events == expected.events
+    assert len(decisions) == len(expected_decisions)
+    for step, (want, got) in enumerate(zip(expected_decisions, decisions, strict=True)):
+        for name in DECISION_FIELDS:
+            assert np.array_equal(getattr(want, name), getattr(got, name)), f"step {step}: Decision.{name} differs"
+    for column in ("x", "y"):
+        assert np.max(np.abs(result.trace[column] - expected.trace[column])) <= POSITION_TOLERANCE
+    for column in [c for c in expected.trace if c.startswith("theta_")]:
+        np.testing.assert_array_equal(result.trace[column], expected.trace[column])
+    for want, got in zip(expected.paths, result.paths, strict=True):
+        assert want["step"] == got["step"] and want["hav"] == got["hav"]
+        np.testing.assert_array_equal(want["xy"], got["xy"])
+
+
+@needs_numba
+@pytest.mark.parametrize("name", list(PINNED))
+def test_a_compiled_run_takes_the_numpy_runs_decisions_and_drives_its_positions(name, monkeypatch):
+    make_scenario, preset, steps = PINNED[name]
+    reference = run_on("numpy", monkeypatch, make_scenario, preset, steps)
+    candidate = run_on("compiled", monkeypatch, make_scenario, preset, steps)
+    assert candidate[0].controller.compiled is not None and reference[0].controller.compiled is None
+    assert_same_runs(reference, candidate)
+
+
+@needs_numba
+def test_the_pinned_scenarios_exercise_replans_rechecks_blocking_and_the_second_goal(monkeypatch):
+    # The comparison above only means something if the runs go through every branch of the kernels.
+    summaries = [run_on("compiled", monkeypatch, *PINNED[name])[1].summary for name in PINNED]
+    assert sum(s["replans"] for s in summaries) > 3 * len(PINNED)
+    assert sum(s["recheck_fallbacks"] for s in summaries) > 0
+    assert sum(s["blocked_events"] for s in summaries) > 0
+    assert any(hav["reached"] >= 1 for s in summaries for hav in s["havs"])
+
+
+@needs_numba
+def test_a_run_that_keeps_context_maps_matches_the_numpy_run(monkeypatch):
+    # with_maps=True takes the numpy step on a compiled-capable controller
+    make_scenario = PINNED["torus, 4 HAVs"][0]
+    reference = run_on("numpy", monkeypatch, make_scenario, None, 200, context_hav=1)
+    candidate = run_on("compiled", monkeypatch, make_scenario, None, 200, context_hav=1)
+    assert_same_runs(reference, candidate)
+    np.testing.assert_array_equal(candidate[1].context_maps["filtered"], reference[1].context_maps["filtered"])
+
+
+@needs_numba
+def test_a_run_that_alternates_compiled_and_numpy_steps_is_the_numpy_run(monkeypatch):
+    # The followers' search state goes from the compiled arrays to the PathFollower objects and back.
+    make_scenario, _, steps = PINNED["torus, 8 HAVs"]
+    reference = run_on("numpy", monkeypatch, make_scenario, None, steps)
+    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+    twin = Twin(make_scenario(), run=RunParams(max_steps=steps))
+    decide, count = twin.controller.decide, []
+
+    def alternating(obs, with_maps=False):
+        count.append(1)
+        return decide(obs, with_maps=len(count) % 3 == 0)
+
+    twin.controller.decide = alternating
+    decisions: list[Decision] = []
+    result = twin.run(on_step=lambda step, decision: decisions.append(decision))
+    assert_same_runs(reference, (twin, result, decisions))
+
+
+@needs_numba
+def test_the_physical_controller_runs_the_numpy_step(monkeypatch):
+    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+    controller = PreventJack([HAVGeometry((4.0, 5.0))], load_preset("physical"))
+    assert controller.compiled is None
+    assert PreventJack([HAVGeometry((4.0, 5.0))]).compiled is not None
+
+
+def test_pj_kernels_numpy_turns_every_kernel_off(monkeypatch):
+    monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+    twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
+    assert not kernels.enabled() and twin.controller.compiled is None and not twin.compiled
+    assert twin.run().summary["steps"] == 20
+
+
+def test_without_numba_the_numpy_path_runs(monkeypatch):
+    monkeypatch.setattr(kernels, "numba", None)
+    monkeypatch.setenv(kernels.ENVIRONMENT, "auto")
+    twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
+    assert twin.controller.compiled is None and not twin.compiled
+    assert twin.run().summary["steps"] == 20
+    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+    with pytest.raises(ValueError, match="PJ_KERNELS=compiled needs numba"):
+        kernels.mode()
+
+
+def test_a_bad_pj_kernels_value_is_a_one_line_error(monkeypatch):
+    monkeypatch.setenv(kernels.ENVIRONMENT, "fast")
+    with pytest.raises(ValueError, match=r"PJ_KERNELS must be one of \('auto', 'compiled', 'numpy'\); got 'fast'"):
+        Twin(random_scenario(1, 0.12, seed=1))
+
+
+@needs_numba
+def test_the_kernels_mimic_numpys_complex_absolute_and_pairwise_sum():
+    assert compiled.cabs_variant() >= 0
+    rng = np.random.default_rng(4)
+    for n in (1, 7, 8, 9, 20, 127, 128, 129, 300, 1000):
+        values = rng.standard_normal(n) * 10.0 ** rng.uniform(-3, 3, n)
+        assert kernels._pairwise(values, 0, n) == values.sum()
+
+
+@needs_numba
+def test_compiled_path_samples_are_the_numpy_samples(monkeypatch):
+    for start, goal in (((0.0, 0.0, 0.0), (30.0, 5.0, 1.0)), ((1.0, 2.0, 3.0), (1.5, 2.5, -3.0)),
+                        ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((5.0, -3.0, 0.2), (-40.0, 12.0, 2.5))):
+        path = plan(start, goal, 7.3)
+        monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+        reference = path.sample(0.1)
+        monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+        np.testing.assert_array_equal(path.sample(0.1), reference)
