@@ -12,14 +12,19 @@ Both control paths are timed side by side in one process, interleaved (numpy, co
 that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The
 compiled path (pj_core.kernels, numba) is selected with PJ_KERNELS per run. Its first call compiles the
 kernels, or loads them from numba's cache: that time is printed apart and not in the figures. The
-machine's load average is printed with the table. `--profile` adds where the time goes (wall-clock
-timers around each part of the control step), for each path.
+machine's load average is printed with the table. Each run is timed in wall seconds and in this process's
+CPU seconds: on a loaded machine the wall figure includes the time spent waiting for a core, the CPU
+figure is what one core costs. OPENBLAS_NUM_THREADS defaults to 1 here (one core). `--profile` adds
+where the time goes (wall-clock timers around each part of the control step), for each path.
 """
 
 from __future__ import annotations
 
-import argparse
 import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # one core: BLAS must not spread the upsampling matmul
+
+import argparse
 import statistics
 import time
 
@@ -43,12 +48,12 @@ def fleet(n: int, seed: int = 0) -> Scenario:
 
 def measure(n: int, steps: int) -> dict:
     twin = Twin(fleet(n), run=RunParams(max_steps=steps))
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     result = twin.run()
-    wall = time.perf_counter() - started
-    simulated = result.summary["steps"] * twin.params.dt
-    return {"havs": n, "steps": result.summary["steps"], "wall_s": wall, "rtf": simulated / wall,
-            "ms_per_step": 1e3 * wall / result.summary["steps"]}
+    wall, cpu = time.perf_counter() - started, time.process_time() - cpu
+    count = result.summary["steps"]
+    return {"havs": n, "steps": count, "wall_s": wall, "rtf": count * twin.params.dt / wall,
+            "ms_per_step": 1e3 * wall / count, "cpu_ms_per_step": 1e3 * cpu / count}
 
 
 def use_path(path: str) -> None:
@@ -137,20 +142,23 @@ def main() -> None:
         note = " (compiles the kernels, or loads them from numba's cache)" if path == "compiled" else ""
         print(f"first call, {path}: {started[path]:.2f} s{note}")
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    print(f"{'HAVs':>5} {'steps':>6} " + " ".join(f"{p + ' ms/step':>18} {p + ' x real time':>22}" for p in paths)
-          + ("   compiled / numpy" if len(paths) == 2 else ""))
+    print("x real time = simulated s / wall s (CPU s in brackets), median of the repeats")
+    print(f"{'HAVs':>5} {'steps':>6} " + " ".join(f"{p + ' ms/step':>18} {p + ' x real time':>27}" for p in paths)
+          + ("   compiled speed-up" if len(paths) == 2 else ""))
+    dt = ControllerParams().dt
     for n in sizes:
         rows: dict[str, list[dict]] = {path: [] for path in paths}
         for _ in range(args.repeats):
             for path in paths:
                 use_path(path)
                 rows[path].append(measure(n, args.steps))
-        medians = {path: statistics.median(r["ms_per_step"] for r in rows[path]) for path in paths}
+        wall = {path: statistics.median(r["ms_per_step"] for r in rows[path]) for path in paths}
+        cpu = {path: statistics.median(r["cpu_ms_per_step"] for r in rows[path]) for path in paths}
         steps = rows[paths[0]][0]["steps"]
-        dt = ControllerParams().dt
-        line = f"{n:>5} {steps:>6} " + " ".join(f"{medians[p]:>18.3f} {1e3 * dt / medians[p]:>21.0f}x" for p in paths)
+        line = f"{n:>5} {steps:>6} " + " ".join(
+            f"{wall[p]:>18.3f} {1e3 * dt / wall[p]:>15.0f}x ({1e3 * dt / cpu[p]:>6.0f}x)" for p in paths)
         if len(paths) == 2:
-            line += f"   {medians[paths[0]] / medians[paths[1]]:>15.1f}x"
+            line += f"   {wall[paths[0]] / wall[paths[1]]:>8.1f}x ({cpu[paths[0]] / cpu[paths[1]]:.1f}x)"
         print(line, flush=True)
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if args.profile:

@@ -88,6 +88,7 @@ class CompiledDecide:
         self.filtered = np.empty((n, n_v, n_phi))
         self.blocked = np.empty((n, n_v, n_phi), dtype=bool)
         self.argument = np.empty((n, n_joints))
+        self.gap = np.empty((n, n))
 
     # -- the followers' state ---------------------------------------------------------------------
     def _load(self, i: int) -> None:
@@ -180,14 +181,15 @@ class CompiledDecide:
         filtered, blocked = self.filtered[:count], self.blocked[:count]
         may_collide = k.maps(index, positions, headings, self.lengths, self.valid, controller.radii, self.step_bound,
                              controller.standstill_steps, np.tanh(argument), self.straighten, self.local_rollouts,
-                             self.speeds, self.steerings, self.config, floats, flags, filtered, blocked)
+                             self.speeds, self.steerings, self.config, floats, flags, filtered, blocked, self.gap)
         fine = controller.upsampler(filtered)
 
         # 4-5. argmax, re-check, fallback
         out_blocked = np.zeros((n, *blocked.shape[1:]), dtype=bool)
         k.select(index, obs.active, fine, filtered, blocked, may_collide, positions, headings, self.lengths,
                  self.valid, controller.radii, self.step_bound, self.speeds, self.steerings, self.fine_speeds,
-                 self.fine_steerings, controller.collision_distances, self.config, floats, flags, out_blocked)
+                 self.fine_steerings, controller.collision_distances, self.config, floats, flags, out_blocked,
+                 self.gap)
         controller.last_speed = floats[k.SPEED]
         controller.last_steering = floats[k.STEERING]
         return {"speed": floats[k.SPEED], "steering": floats[k.STEERING], "blocked": out_blocked,

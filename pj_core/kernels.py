@@ -444,12 +444,21 @@ def _penalty(gap, band, exponent):
     return 1.0 if gap < 0 else inside
 
 
+_PRUNE_MARGIN = 1e-6
+"""[m] A neighbour whose current separation exceeds a rollout's length by more than this cannot meet any of
+its samples (each lies within the rollout's arc length of the rear axle, up to ~1e-15 m of rounding), so
+its distances are not computed: its hit is False and its evade penalty exactly 0, as the reference finds."""
+
+
 @_jit
-def _collisions(own, xs, ys, positions, radii, torus, size):
-    """behaviors.collision.collision_danger of one rollout (samples xs, ys): HAVs whose footprint it enters."""
+def _collisions(own, xs, ys, positions, radii, torus, size, gap, reach_limit):
+    """behaviors.collision.collision_danger of one rollout (samples xs, ys): HAVs whose footprint it enters.
+
+    gap: (H,) current separations of HAV `own`; neighbours with gap > reach_limit are skipped (none hit).
+    """
     hits = 0
     for h in range(positions.shape[0]):
-        if h == own:
+        if h == own or gap[h] > reach_limit:
             continue
         reach = radii[own] + radii[h]
         for s in range(xs.shape[0]):
@@ -463,14 +472,14 @@ def _collisions(own, xs, ys, positions, radii, torus, size):
 
 @_jit
 def maps(index, positions, headings, lengths, valid, radii, step_bound, standstill, tanh_values, straighten,
-         local_rollouts, speeds, steerings, config, floats, flags, filtered, blocked):
+         local_rollouts, speeds, steerings, config, floats, flags, filtered, blocked, gap):
     """Steps 2-4 of PreventJack.decide up to Algorithm 1's filtered interest C_F (before upsampling).
 
     index: (k,) active HAVs; headings (H, ≥S); lengths (H, S); valid, step_bound (H, S − 1); standstill
     n_standstill (H,); tanh_values (k, N): numpy's tanh of `straighten_argument`; straighten (H, N + 1):
     the weights j^−0.2 on real joints and their sum; local_rollouts (H, n_φ, K + 1, 2): the controller's
     arc samples in the truck frame; floats[TARGET]: φ_C. Writes filtered[:k], blocked[:k] (k, n_v, n_φ)
-    and flags[NEAR]; returns may_collide.
+    and flags[NEAR], gap[:k] (k, H) the current separations; returns may_collide.
     """
     dt, limit, threshold = config[DT], config[LIMIT], config[THRESHOLD]
     band, exponent = config[BAND], config[EXPONENT]
@@ -480,7 +489,6 @@ def maps(index, positions, headings, lengths, valid, radii, step_bound, standsti
     n_segments = lengths.shape[1]
     n_samples = local_rollouts.shape[2] - 1
     # current separations g = ‖p_i − p_h‖ − d_{i,h} (PreventJack._gaps), inf to oneself
-    gap = np.empty((k_count, count))
     may_collide, may_evade = False, False
     for r in range(k_count):
         i = index[r]
@@ -513,6 +521,9 @@ def maps(index, positions, headings, lengths, valid, radii, step_bound, standsti
     standing = np.ones(k_count)
     penalty = np.empty(count)
     xs, ys = np.empty(n_samples), np.empty(n_samples)
+    # rollouts reach d_coll^LA (its last sample) and d_evade^LA (the endpoint) from the rear axle
+    collision_reach = config[COLLISION_LOOKAHEAD] + _PRUNE_MARGIN
+    evade_reach = band + config[EVADE_LOOKAHEAD] + _PRUNE_MARGIN
     if may_collide or may_evade:
         for r in range(k_count):
             i = index[r]
@@ -523,12 +534,15 @@ def maps(index, positions, headings, lengths, valid, radii, step_bound, standsti
                     xs[s] = positions[i, 0] + cos * lx - sin * ly
                     ys[s] = positions[i, 1] + sin * lx + cos * ly
                 if may_collide:
-                    collision[r, q] = _collisions(i, xs, ys, positions, radii, torus, size)
+                    collision[r, q] = _collisions(i, xs, ys, positions, radii, torus, size, gap[r], collision_reach)
                 if may_evade:
                     lx, ly = local_rollouts[i, q, n_samples, 0], local_rollouts[i, q, n_samples, 1]
                     x = positions[i, 0] + cos * lx - sin * ly
                     y = positions[i, 1] + sin * lx + cos * ly
                     for h in range(count):
+                        if gap[r, h] > evade_reach:
+                            penalty[h] = 0.0
+                            continue
                         dx = _image(positions[h, 0] - x, torus, size)
                         dy = _image(positions[h, 1] - y, torus, size)
                         penalty[h] = _penalty(math.hypot(dx, dy) - (radii[i] + radii[h]), band, exponent)
@@ -600,7 +614,7 @@ def _argmax_prefer_fast(values, r):
 @_jit
 def select(index, active, fine, filtered, blocked, may_collide, positions, headings, lengths, valid, radii,
            step_bound, speeds, steerings, fine_speeds, fine_steerings, collision_distances, config, floats, flags,
-           out_blocked):
+           out_blocked, gap):
     """Step 4's argmax and step 5 of PreventJack.decide: the executed action of every active HAV.
 
     fine: (k, n_v^int, n_φ^int) upsampled C_F; filtered, blocked: `maps`' (k, n_v, n_φ). Writes floats
@@ -642,7 +656,9 @@ def select(index, active, fine, filtered, blocked, may_collide, positions, headi
                 middle = headings[i, 0] + turn / 2
                 xs[s] = positions[i, 0] + chord * math.cos(middle)
                 ys[s] = positions[i, 1] + chord * math.sin(middle)
-            failed |= speed > 0 and _collisions(i, xs, ys, positions, radii, torus, size) > threshold
+            reach_limit = collision_distances[n_samples - 1] + _PRUNE_MARGIN
+            failed |= speed > 0 and _collisions(i, xs, ys, positions, radii, torus, size, gap[r],
+                                                reach_limit) > threshold
         if failed:
             best_m, best_n = _argmax_prefer_fast(masked, 0)
             speed, steering = speeds[best_m], steerings[best_n]
