@@ -232,4 +232,8 @@ def plan_all(start, goal, radius) -> dict[str, DubinsPath]:
 
 def plan(start, goal, radius) -> DubinsPath:
     """The shortest Dubins path from start to goal (x [m], y [m], Θ [rad]) with arc radius R [m]."""
+    if kernels.enabled():  # the same path, compiled (pj_core.kernels.dubins_plan)
+        start, goal, radius = _check_pose("start", start), _check_pose("goal", goal), _check_radius(radius)
+        word, *lengths = kernels.dubins_plan(*start, *goal, radius)
+        return DubinsPath(start, radius, WORDS[word], tuple(lengths))
     return min(plan_all(start, goal, radius).values(), key=lambda path: path.length)

@@ -417,6 +417,107 @@ def follow(rows, positions, headings, samples, paths, state, nearest, planned_go
     return code
 
 
+@_jit
+def _split(x):
+    """Veltkamp's split of x into high and low halves (CPython's dl_split)."""
+    t = x * 134217729.0
+    hi = t - (t - x)
+    return hi, x - hi
+
+
+@_jit
+def _exact_product(x, y):
+    """x·y as a sum of two doubles (Dekker; CPython 3.11's dl_mul)."""
+    x_hi, x_lo = _split(x)
+    y_hi, y_lo = _split(y)
+    p = x_hi * y_hi
+    q = x_hi * y_lo + x_lo * y_hi
+    z = p + q
+    return z, p - z + q + x_lo * y_lo
+
+
+@_jit
+def _python_hypot(a, b):
+    """CPython's math.hypot(a, b) (its vector_norm: scaled, compensated, one correction step); the planner
+    uses Python's hypot, which is not the C library's."""
+    a, b = abs(a), abs(b)
+    largest = a if a > b else b
+    if largest == _INF:
+        return largest
+    if a != a or b != b:
+        return math.nan
+    if largest == 0.0:
+        return largest
+    exponent = math.frexp(largest)[1]
+    if exponent < -1023:  # subnormal: CPython rescales; never a path length here
+        return math.hypot(a, b)
+    scale = math.ldexp(1.0, -exponent)
+    total, low_products, low_sums = 1.0, 0.0, 0.0
+    for x in (a * scale, b * scale):
+        high, low = _exact_product(x, x)
+        new_total = total + high
+        low_sums += (total - new_total) + high
+        total = new_total
+        low_products += low
+    h = math.sqrt(total - 1.0 + (low_products + low_sums))
+    high, low = _exact_product(-h, h)
+    new_total = total + high
+    low_sums += (total - new_total) + high
+    total = new_total
+    low_products += low
+    x = total - 1.0 + (low_products + low_sums)
+    h += x / (2.0 * h)
+    return h / scale
+
+
+@_jit
+def _mod2pi(angle):
+    """dubins._mod2pi: into [0, 2π), a rounding error below 2π taken as 0."""
+    wrapped = angle % (2 * np.pi)
+    return 0.0 if wrapped > 2 * np.pi - 1e-12 else wrapped
+
+
+@_jit
+def dubins_plan(x0, y0, heading0, x1, y1, heading1, radius):
+    """dubins.plan: (word index in dubins.WORDS, the three segment lengths [m]) of the shortest path."""
+    dx, dy = x1 - x0, y1 - y0
+    theta = math.atan2(dy, dx)
+    alpha = _mod2pi(heading0 - theta)
+    beta = _mod2pi(heading1 - theta)
+    d = _python_hypot(dx, dy) / radius
+    lengths = np.full((6, 3), np.nan)
+    for mirror in range(2):  # the problem and its mirror image (L <-> R): rows 0/1, 2/3, 4/5
+        a = alpha if mirror == 0 else -alpha
+        b = beta if mirror == 0 else -beta
+        sa, ca, sb, cb = math.sin(a), math.cos(a), math.sin(b), math.cos(b)
+        gap_x, gap_y = d + sa - sb, cb - ca
+        centres_ll = math.hypot(gap_x, gap_y)
+        tau_ll = math.atan2(gap_y, gap_x)
+        lengths[mirror] = (_mod2pi(-a + tau_ll), centres_ll, _mod2pi(b - tau_ll))
+        gap_x, gap_y = d + sa + sb, -ca - cb
+        centres_lr = math.hypot(gap_x, gap_y)
+        if centres_lr >= 2 - 1e-12:
+            centres_lr = max(centres_lr, 2.0)
+            p = math.sqrt((centres_lr - 2) * (centres_lr + 2))
+            tau = math.atan2(gap_y, gap_x) - math.atan2(-2.0, p)
+            lengths[2 + mirror] = (_mod2pi(-a + tau), p, _mod2pi(-b + tau))
+        if centres_ll <= 4 + 1e-12:
+            half_gap = min(centres_ll / 4, 1.0)
+            p = _mod2pi(2 * np.pi - 2 * math.asin(half_gap))
+            t = _mod2pi(-a + tau_ll + p / 2)
+            lengths[4 + mirror] = (t, p, _mod2pi(b - a - t + p))
+    best, best_length = -1, _INF
+    for word in range(6):
+        l1, l2, l3 = radius * lengths[word, 0], radius * lengths[word, 1], radius * lengths[word, 2]
+        if not (math.isfinite(l1) and math.isfinite(l2) and math.isfinite(l3)):
+            continue
+        total = 0 + l1 + l2 + l3
+        if total < best_length:
+            best, best_length = word, total
+        lengths[word] = (l1, l2, l3)
+    return best, lengths[best, 0], lengths[best, 1], lengths[best, 2]
+
+
 # -- the context maps and Algorithm 1 --------------------------------------------------------------------
 @_jit
 def _jackknife_near(headings, valid, bound, limit):

@@ -183,3 +183,22 @@ def test_compiled_path_samples_are_the_numpy_samples(monkeypatch):
         reference = path.sample(0.1)
         monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
         np.testing.assert_array_equal(path.sample(0.1), reference)
+
+
+@needs_numba
+def test_the_compiled_planner_gives_the_numpy_planners_paths(monkeypatch):
+    # Random poses, near-coincident and identical ones; Python's math.hypot (not the C library's) included.
+    rng = np.random.default_rng(8)
+    for trial in range(400):
+        start = (*rng.uniform(-200, 200, 2), rng.uniform(-7, 7))
+        near = (start[0] + rng.normal() * 10 ** rng.uniform(-3, 2), start[1] + rng.normal(), rng.uniform(-7, 7))
+        far = (*rng.uniform(-200, 200, 2), rng.uniform(-7, 7))
+        goal = start if trial % 40 == 0 else near if trial % 3 == 0 else far
+        radius = rng.uniform(2, 40)
+        monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+        reference = plan(start, goal, radius)
+        monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+        assert plan(start, goal, radius) == reference
+    for _ in range(2000):
+        x, y = rng.standard_normal(2) * 10.0 ** rng.uniform(-8, 8, 2)
+        assert kernels._python_hypot(x, y) == math.hypot(x, y)
