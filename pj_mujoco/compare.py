@@ -50,6 +50,7 @@ from pj_core.twin import Twin
 from pj_mujoco.actuated import actuated_twin
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 from pj_mujoco.scene import PhysicsDiverged, PhysicsScene
+from pj_mujoco.vehicle_spec import VehicleSpec
 
 SIMULATORS = ("twin", "actuated", "physics")
 """Every simulator the harness runs, in the order tables list them."""
@@ -282,13 +283,17 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
-            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None) -> Comparison:
+            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
+            specs: Sequence[VehicleSpec] | None = None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
     compared up to where it stopped; `errors["physics"]` says why and its outcome is "error".
     on_step(simulator, k, decision): called after every control step's decision; progress(simulator): a
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
+    specs: the physical vehicles of the physics run, one per HAV (default: each HAV's preset). Both twins keep
+    the HAVs' presets (their identified actuators and limits): a spec that differs from its preset is a real
+    vehicle that differs from the nominal one the kinematic side assumes (the validity map, issue 14).
     """
     unknown = [s for s in simulators if s not in SIMULATORS]
     if unknown or len(set(simulators)) < 2:
@@ -315,8 +320,8 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
                 runs[name] = actuated_twin(scenario, params, run, physics).run(context_hav=context_hav, on_step=step)
             else:
                 try:
-                    runs[name] = PhysicsScene(scenario, params, run, physics).run(context_hav=context_hav,
-                                                                                   on_step=step)
+                    runs[name] = PhysicsScene(scenario, params, run, physics, specs=specs).run(
+                        context_hav=context_hav, on_step=step)
                 except PhysicsDiverged as diverged:
                     runs[name], errors[name] = diverged.partial, str(diverged)
     outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}

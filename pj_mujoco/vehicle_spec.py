@@ -392,6 +392,9 @@ PRESETS: dict[str, VehicleSpec] = {
     # with 4 carts (8 kinematic trailers). Both with on-axle hitches, see TractorSpec.hitch_offset.
     "baggage-2cart": VehicleSpec(carts=(CartSpec(),) * 2),
     "baggage-4cart": VehicleSpec(carts=(CartSpec(),) * 4),
+    # The same tractor and carts with 1 and 3 carts, for the validation study's fleets of 1-4 carts (issue 14).
+    "baggage-1cart": VehicleSpec(carts=(CartSpec(),) * 1),
+    "baggage-3cart": VehicleSpec(carts=(CartSpec(),) * 3),
 }
 
 DEFAULT_PRESET = "baggage-2cart"

@@ -8,7 +8,8 @@ from typing import Any
 
 import pandas as pd
 
-from pj_studies.store import SCHEMA, StudyStore
+from pj_studies import validation
+from pj_studies.store import StudyStore, store_for
 from pj_studies.studies import design_from_manifest, design_tasks
 
 
@@ -45,10 +46,15 @@ def load_study(root: str | Path) -> StudyData:
     manifest = store.read_manifest()
     if manifest is None:
         raise ValueError(f"{str(store.root)!r} is not a study folder (no study.json); run `pj study ... --out` first")
-    design = design_from_manifest(manifest)
-    tasks = design_tasks(design, store)
+    if manifest.get("study") in validation.STUDIES:
+        design = validation.design_from_manifest(manifest)
+        tasks = design.tasks()
+    else:
+        design = design_from_manifest(manifest)
+        tasks = design_tasks(design, store)
+    store = store_for(design, root)
     table = store.read_table(study=manifest.get("study"))
-    runs = table.to_pandas() if table is not None else SCHEMA.empty_table().to_pandas()
+    runs = table.to_pandas() if table is not None else store.schema.empty_table().to_pandas()
     runs = runs[runs["run_id"].isin({t.run_id for t in tasks})]
     order = {t.run_id: k for k, t in enumerate(tasks)}
     runs = runs.sort_values("run_id", key=lambda ids: ids.map(order)).reset_index(drop=True)

@@ -36,7 +36,7 @@ from typing import Any
 from pj_core.params import load_preset, save_preset
 from pj_studies.executors import Backend
 from pj_studies.runs import RunTask, error_row, execute_task
-from pj_studies.store import StudyStore
+from pj_studies.store import StudyStore, store_for
 from pj_studies.studies import ParamsDesign, describe_optima, missing_runs, pick_optima, tuned_params
 
 WORKER_DIED = "worker process died while running this run (killed, or out of memory)"
@@ -175,7 +175,7 @@ def open_study(design, out, log: Callable[[str], None] = print) -> StudyStore:
 
     Call it with the folder's lock held (`StudyStore.locked`), as `run_study` does.
     """
-    store = StudyStore(out)
+    store = store_for(design, out)
     store.prepare()
     store.check_or_write_manifest(design.study, design.identity(), design.runs)
     store.remove_stale_temp_files()
@@ -185,17 +185,20 @@ def open_study(design, out, log: Callable[[str], None] = print) -> StudyStore:
 
 def run_study(design, out, *, workers: int | None = None, scheduler: str | None = None,
               scheduler_timeout: float = 5.0, progress: bool = True, retry_errors: bool = False,
-              execute: Callable[[RunTask], dict[str, Any]] = execute_task, preset_paths: Sequence = (),
+              execute: Callable[[RunTask], dict[str, Any]] | None = None, preset_paths: Sequence = (),
               log: Callable[[str], None] = print, wait: bool = False) -> StudyOutcome:
     """Run (or resume) `design` into folder `out` and, for the params study, pick and save the tuned set.
 
-    design: a `GridDesign` or `ParamsDesign` (pj_studies.studies); the backend comes from
-    workers/scheduler (`pj_studies.executors.open_backend`). preset_paths: the files the params study saves
+    design: a `GridDesign` or `ParamsDesign` (pj_studies.studies) or a `ValidationDesign` (pj_studies.validation);
+    the backend comes from workers/scheduler (`pj_studies.executors.open_backend`). execute: the run function
+    (default: the design's `execute`, else `execute_task`). preset_paths: the files the params study saves
     its tuned preset to (none: not saved; nothing is written outside `out` unless named here).
     wait: if another process holds the folder's lock, wait for it (else `StudyLocked`, a ValueError).
     """
     if workers is not None and not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1):
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")  # before the folder is made
+    if execute is None:
+        execute = getattr(design, "execute", execute_task)
     store = StudyStore(out)
     store.prepare()
     with store.locked(wait=wait, log=log):

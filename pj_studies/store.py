@@ -88,8 +88,12 @@ class BadPart:
 class StudyStore:
     """Reads and writes one study folder."""
 
-    def __init__(self, root: str | Path):
+    def __init__(self, root: str | Path, schema: pa.Schema | None = None, outcomes: tuple[str, ...] = OUTCOMES):
+        """schema / outcomes: what a part must hold (default `SCHEMA` and `OUTCOMES`; a design that writes other
+        rows, the validation study, names its own: `store_for`)."""
         self.root = Path(root)
+        self.schema = SCHEMA if schema is None else schema
+        self.outcomes = tuple(outcomes)
         self.runs_dir = self.root / RUNS
         self.bad_parts: list[BadPart] = []
         """The parts the last scan (`done_ids`, `read_table`, `verify`) found bad and left out."""
@@ -166,7 +170,7 @@ class StudyStore:
             key = (stat.st_size, stat.st_mtime_ns)
             cached = self._checked.get(path)
             if cached is None or cached[0] != key or cached[1] != study:
-                table, reason = _read_part(path, f"{study}/{cell}/{path.stem}")
+                table, reason = _read_part(path, f"{study}/{cell}/{path.stem}", self.schema, self.outcomes)
                 cached = (key, study, table, reason)
                 self._checked[path] = cached
             _, _, table, reason = cached
@@ -178,7 +182,7 @@ class StudyStore:
 
     def check_part(self, path: str | Path, run_id: str) -> str | None:
         """Why the part at `path` cannot count as run `run_id` (None: it can); see the module docstring."""
-        return _read_part(Path(path), run_id)[1]
+        return _read_part(Path(path), run_id, self.schema, self.outcomes)[1]
 
     def done_ids(self, study: str, *, include_errors: bool = True) -> set[str]:
         """Run ids with a good part on disk (with include_errors=False, error parts are left out).
@@ -225,13 +229,13 @@ class StudyStore:
         and pid, see `remove_stale_temp_files`), read back and checked, then os.replace'd."""
         path = self.part_path(row["run_id"])
         path.parent.mkdir(parents=True, exist_ok=True)
-        table = pa.Table.from_pylist([row], schema=SCHEMA)
+        table = pa.Table.from_pylist([row], schema=self.schema)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.{HOST}.{os.getpid()}.", suffix=".tmp")
         try:
             with os.fdopen(fd, "wb") as handle:
                 pq.write_table(table, handle)
             os.chmod(tmp, _FILE_MODE)
-            written, reason = _read_part(Path(tmp), row["run_id"])
+            written, reason = _read_part(Path(tmp), row["run_id"], self.schema, self.outcomes)
             if reason is not None:
                 raise OSError(f"the part written for {row['run_id']!r} does not read back: {reason}")
             os.replace(tmp, path)
@@ -320,17 +324,24 @@ class StudyStore:
             lock.release()
 
 
-def _read_part(path: Path, run_id: str) -> tuple[pa.Table | None, str | None]:
+def store_for(design, root: str | Path) -> StudyStore:
+    """The store of `design`'s folder, with the design's row schema and outcomes (`schema`, `outcomes` attributes;
+    the twin studies' `SCHEMA` and `OUTCOMES` where it has none)."""
+    return StudyStore(root, getattr(design, "schema", None), getattr(design, "outcomes", OUTCOMES))
+
+
+def _read_part(path: Path, run_id: str, schema: pa.Schema = SCHEMA,
+               outcomes: tuple[str, ...] = OUTCOMES) -> tuple[pa.Table | None, str | None]:
     """(table, None) if the part at `path` is good for `run_id`, else (None, the reason in a few words)."""
     try:
         table = pq.ParquetFile(path).read()
     except (OSError, pa.ArrowException) as error:
         first = (str(error).strip().splitlines() or [type(error).__name__])[0]
         return None, f"unreadable ({first})"
-    if not table.schema.equals(SCHEMA, check_metadata=False):
+    if not table.schema.equals(schema, check_metadata=False):
         theirs = {f.name: f.type for f in table.schema}
-        differ = [name for name in SCHEMA.names if theirs.get(name) != SCHEMA.field(name).type]
-        extra = [name for name in theirs if name not in SCHEMA.names]
+        differ = [name for name in schema.names if theirs.get(name) != schema.field(name).type]
+        extra = [name for name in theirs if name not in schema.names]
         return None, ("wrong schema (" + "; ".join(filter(None, [
             f"missing or other type: {', '.join(differ[:4])}{' ...' if len(differ) > 4 else ''}" if differ else "",
             f"unknown columns: {', '.join(extra[:4])}" if extra else ""])) + ")")
@@ -340,8 +351,8 @@ def _read_part(path: Path, run_id: str) -> tuple[pa.Table | None, str | None]:
     if found != run_id:
         return None, f"holds run {found!r}, not {run_id!r} as its file name says"
     outcome = table.column("outcome")[0].as_py()
-    if outcome not in OUTCOMES:
-        return None, f"outcome {outcome!r} is none of {', '.join(OUTCOMES)}"
+    if outcome not in outcomes:
+        return None, f"outcome {outcome!r} is none of {', '.join(outcomes)}"
     return table, None
 
 

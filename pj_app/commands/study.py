@@ -5,6 +5,10 @@
     pj study params --out DIR --preset-name tuned
     pj study swarm --runs 20 --out DIR --workers 2            (a quick look; more --runs later extends it)
     pj study swarm --out DIR --scheduler tcp://host:8786      (a Dask cluster; or --scheduler local)
+    pj study validate --sizes 1,2,3 --runs 50 --out DIR       (random baggage fleets in the ideal twin, the
+                                                              actuated twin and MuJoCo; pj_studies.validation)
+    pj study validity --parameter friction --values 0.2,0.4,0.8 --runs 20 --out DIR
+                                                             (the same over one physical parameter)
 
 Every finished run is written at once to DIR/runs/; run the same command again to resume.
 Then `pj report DIR`.
@@ -18,13 +22,14 @@ from pathlib import Path
 
 from pj_app.commands import csv, default
 from pj_studies.studies import AVOID_JACK, DEFAULT_PARAMETERS, SWARM, ParamsDesign
+from pj_studies.validation import VALIDATION, VALIDITY_PARAMETERS
 
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("study", help="run one of the paper's studies (resumable, parallel)",
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    common = argparse.ArgumentParser(add_help=False)
-    out = common.add_argument_group("output and execution")
+    execution = argparse.ArgumentParser(add_help=False)
+    out = execution.add_argument_group("output and execution")
     out.add_argument("--out", required=True, metavar="DIR", help="study folder (created; resumed if it exists)")
     out.add_argument("--workers", type=int, default=None, metavar="N",
                      help="parallel runs: 1 = serial in this process, N > 1 = a process pool, with "
@@ -37,8 +42,9 @@ def register(subparsers) -> None:
     out.add_argument("--wait", action="store_true",
                      help="if another `pj study` works on DIR, wait for it (default: say who and exit with status 2)")
     out.add_argument("--no-progress", action="store_true", help="no progress bar")
+    out.add_argument("--seed-base", type=int, default=0, help="run k of a cell uses seed SEED_BASE + k (default 0)")
+    common = argparse.ArgumentParser(add_help=False, parents=[execution])
     run = common.add_argument_group("runs")
-    run.add_argument("--seed-base", type=int, default=0, help="run k of a cell uses seed SEED_BASE + k (default 0)")
     run.add_argument("--params", default="baseline", metavar="PRESET",
                      help="controller preset name or JSON file (default baseline; the paper uses its tuned "
                           "set for swarm and avoid-jack: --params tuned after `pj study params`)")
@@ -77,7 +83,34 @@ def register(subparsers) -> None:
     params.add_argument("--preset-out", metavar="FILE.json", type=Path,
                         help="also install the tuned set as this preset file, e.g. pj_core/data/presets/tuned.json "
                              "to replace the shipped one (it is always saved as DIR/tuned.json)")
-    for sub in (swarm, avoid, params):
+    validate = studies.add_parser(
+        "validate", parents=[execution], help="random baggage fleets in twin, actuated twin and MuJoCo (issue 14)",
+        description="Random fleets of baggage tractors (1-4 carts) on a plane, each run in the ideal twin, the "
+                    "actuated twin and MuJoCo with the same controller preset (pj_studies/validation.py).")
+    validity = studies.add_parser(
+        "validity", parents=[execution], help="the validation study over one physical parameter (validity map)",
+        description="The validation study over the values of one physical parameter; the twins keep the nominal "
+                    "vehicles (pj_studies/validation.py).")
+    for sub, sizes, runs in ((validate, VALIDATION.sizes, VALIDATION.runs),
+                             (validity, VALIDATION.validity_sizes, VALIDATION.validity_runs)):
+        sub.add_argument("--sizes", default=csv(sizes), help="swarm sizes N_H (default %(default)s)")
+        sub.add_argument("--densities", default=csv(VALIDATION.densities),
+                         help="densities rho in (0, 1): the square starts and goals are drawn in (default %(default)s)")
+        sub.add_argument("--runs", type=int, default=runs, help="random fleets per cell (default %(default)s)")
+        sub.add_argument("--max-steps", type=int, default=VALIDATION.max_steps,
+                         help="step cap of every simulator (default %(default)s)")
+        sub.add_argument("--presets", default=csv(VALIDATION.controller_presets),
+                         help="controller presets, each on the same fleets (default %(default)s)")
+        sub.add_argument("--vehicles", default=csv(VALIDATION.vehicle_presets),
+                         help="vehicle presets a fleet is drawn from (default %(default)s)")
+        sub.add_argument("--world", default="plane",
+                         help="world (plane only: the physics scene has no torus)")
+    validity.add_argument("--parameter", required=True, metavar="NAME",
+                          help=f"the physical parameter: {', '.join(VALIDITY_PARAMETERS)}")
+    validity.add_argument("--values", default=None,
+                          help="its values, comma-separated (default: the parameter's map values, "
+                               "pj_studies.validation.VALIDITY_PARAMETERS)")
+    for sub in (swarm, avoid, params, validate, validity):
         sub.set_defaults(run=run_command)
 
 
@@ -86,6 +119,8 @@ def build_design(args):
     from pj_core.params import load_preset
     from pj_studies import studies
 
+    if args.study in ("validate", "validity"):
+        return build_validation_design(args)
     params = load_preset(args.params)
     common = {"params": params.to_dict(), "params_name": str(args.params), "world": args.world,
               "seed_base": args.seed_base}
@@ -104,6 +139,27 @@ def build_design(args):
     return studies.params_design(parameters, params, params_name=str(args.params), runs=args.runs,
                                  n_havs=args.havs, density=args.density, max_steps=args.max_steps,
                                  world=args.world, seed_base=args.seed_base)
+
+
+def build_validation_design(args):
+    """The validation design (`pj study validate` / `validity`) the command line describes."""
+    from pj_studies import studies, validation
+
+    parameter, values = None, ()
+    if args.study == "validity":
+        if args.parameter not in VALIDITY_PARAMETERS:
+            raise ValueError(f"--parameter: unknown validity parameter {args.parameter!r}; known: "
+                             f"{', '.join(VALIDITY_PARAMETERS)}")
+        parameter = args.parameter
+        spec = VALIDITY_PARAMETERS[parameter]
+        values = spec.values if args.values is None else \
+            tuple(spec.parse(v) for v in studies.parse_list(args.values, str, "--values"))
+    return validation.validation_design(
+        args.study, sizes=studies.parse_list(args.sizes, int, "--sizes"),
+        densities=studies.parse_list(args.densities, float, "--densities"), runs=args.runs,
+        max_steps=args.max_steps, controller_presets=studies.parse_list(args.presets, str, "--presets"),
+        vehicle_presets=studies.parse_list(args.vehicles, str, "--vehicles"), parameter=parameter, values=values,
+        seed_base=args.seed_base, world=args.world)
 
 
 def run_command(args) -> int:
