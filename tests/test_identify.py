@@ -21,7 +21,7 @@ GAIN_TOLERANCE = 2e-4
 three-havs HAV drives, 1/35 of the replay bound."""
 
 
-@pytest.mark.parametrize("name", ["baggage-2cart", "baggage-4cart"])
+@pytest.mark.parametrize("name", ["baggage-1cart", "baggage-2cart", "baggage-3cart", "baggage-4cart"])
 def test_the_stored_identified_actuators_are_what_the_model_gives_now(name):
     stored, fresh = stored_identifications()[name], identify(name, PhysicsParams.timestep)
     assert stored.timestep == fresh.timestep
@@ -36,7 +36,7 @@ def test_the_stored_identified_actuators_are_what_the_model_gives_now(name):
 
 def test_the_identified_drive_lag_is_the_servos_and_not_the_ramps():
     # τ_v in 0.1-0.25 s (the review measured ≈0.17 s with a pure lag), the steering servo faster, both fits tight.
-    for name in ("baggage-2cart", "baggage-4cart"):
+    for name in ("baggage-1cart", "baggage-2cart", "baggage-3cart", "baggage-4cart"):
         item = stored_identifications()[name]
         assert 0.1 < item.speed_lag < 0.25 and 0.0 < item.steering_lag < item.speed_lag
         assert item.speed_rms < 0.005 and item.steering_rms < np.radians(0.1)
