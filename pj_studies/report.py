@@ -34,6 +34,7 @@ from pathlib import Path
 import pandas as pd
 
 from pj_studies import figures as figs
+from pj_studies import validation
 from pj_studies.loading import load_study
 from pj_studies.stats import paired_outcomes
 from pj_studies.studies import describe_optima
@@ -74,6 +75,13 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
                       + (" ..." if len(data.bad_parts) > 5 else ""))
     if data.runs.empty:
         return Report("\n".join(header + ["no finished runs yet"]), [], pd.DataFrame(), out)
+    if data.study in validation.STUDIES:
+        from pj_studies.validation_report import write_validation_report
+
+        report = write_validation_report(data, out, figures=figures)
+        text = "\n".join(header) + "\n" + report.text
+        text += "\n\nWritten: " + ", ".join(str(f.relative_to(out)) for f in report.files) + f" in {out}"
+        return Report(text, report.files, report.events, out)
     header.append(f"controller params: {design.params_name}; cap {design.max_steps:,} steps; world {design.world}; "
                   f"seeds {design.seed_base}..{design.seed_base + design.runs - 1}")
     errors = data.runs[data.runs["outcome"] == "error"]

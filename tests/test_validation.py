@@ -94,3 +94,67 @@ def test_a_run_of_the_study_is_the_comparison_of_its_scenario():
         assert row[f"outcome_{sim}"] == result.runs[sim].outcome
         assert row[f"steps_{sim}"] == result.runs[sim].summary["steps"]
     assert row["twin_physics_hausdorff_max"] == result.per_pair.query("pair == 'twin-physics'")["hausdorff_m"].max()
+
+
+# --- the report ------------------------------------------------------------------------------------------
+
+
+def _hand_made_runs():
+    """Four runs of one preset: outcomes and event counts chosen so every count below is known."""
+    import pandas as pd
+
+    rows = []
+    for k, (twin, physics, twin_overlaps, physics_overlaps, physics_jackknifes) in enumerate([
+            ("success", "success", 0, 0, 0), ("success", "deadlock", 0, 2, 0),
+            ("deadlock", "deadlock", 1, 1, 0), ("livelock", "success", 0, 0, 1)]):
+        row = {"run_id": f"validate/c/seed{k:05d}", "preset": "p", "n_havs": 1, "value": None, "outcome": physics,
+               "outcome_twin": twin, "outcome_actuated": physics, "outcome_physics": physics}
+        for sim in validation.SIMULATORS:
+            for event in validation.EVENTS:
+                row[f"{sim}_{event}_events"] = 0
+        row["twin_footprint_events"] = twin_overlaps
+        row["physics_footprint_events"] = row["actuated_footprint_events"] = physics_overlaps
+        row["physics_jackknife_events"] = physics_jackknifes
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_the_confusion_matrix_counts_each_run_once_in_its_pair_of_outcomes():
+    from pj_studies.validation_report import agreement, confusion_table
+
+    runs = _hand_made_runs()
+    table = confusion_table(runs, "twin_physics").set_index(["a", "b"])
+    assert table["count"].sum() == 4
+    assert table.loc[("success", "deadlock"), "count"] == 1 and table.loc[("livelock", "success"), "count"] == 1
+    assert table.loc[("success", "success"), "share"] == 0.25
+    low, high = table.loc[("success", "success"), ["low", "high"]]
+    assert 0 < low < 0.25 < high < 1
+    assert agreement(runs, "twin_physics") == (2, 4) and agreement(runs, "actuated_physics") == (4, 4)
+
+
+def test_an_unpredicted_event_is_a_physics_event_of_a_kind_the_twin_run_did_not_have():
+    from pj_studies.validation_report import event_table, unpredicted
+
+    runs = _hand_made_runs()
+    # run 1: physics overlaps, twin none; run 2: both overlap (predicted); run 3: a physics jackknife only
+    assert list(unpredicted(runs, "twin")) == [False, True, False, True]
+    assert list(unpredicted(runs, "actuated")) == [False, False, False, True]
+    table = event_table(runs, ["preset"]).iloc[0]
+    assert table["unpredicted_by_twin"] == 2 and table["unpredicted_by_twin_share"] == 0.5
+    assert table["physics_event_runs"] == 3 and table["twin_event_runs"] == 1
+
+
+def test_the_report_of_a_validation_study_has_its_confusion_matrices_events_and_figures(tmp_path, capsys):
+    out = tmp_path / "study"
+    assert main(["study", "validate", "--sizes", "1", "--runs", "1", "--max-steps", "40", "--vehicles",
+                 "baggage-1cart", "--workers", "1", "--no-progress", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["report", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "validate study" in text and "2 of 2 runs finished" in text
+    for name in ("baggage-tractor", "physical"):
+        assert f"{name}: twin (rows) vs physics (columns), 1 runs" in text
+        assert f"{name}: actuated (rows) vs physics (columns), 1 runs" in text
+    assert "physics runs with an event the twin did not have" in text
+    for name in ("confusion.csv", "events.csv", "divergence.csv", "confusion.png", "divergence.png"):
+        assert (out / "report" / name).stat().st_size > 0

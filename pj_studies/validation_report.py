@@ -1,0 +1,441 @@
+"""`pj report` of a validation study (issue 14): does what the kinematic twin says happen in physics?
+
+Over the finished runs whose task did not raise (outcome "error" counted apart), per controller preset:
+
+    confusion        outcome of the twin (rows) against the physics (columns), for twin–physics and
+                     actuated–physics: counts, and each count's share of the preset's runs with a 95 % Wilson
+                     interval; agreement = the share on the diagonal, with its interval
+    unpredicted      the share of physics runs with a safety event (jackknife, footprint overlap, chain
+                     intersection) of a kind the twin run did not have: the number a user of the kinematic
+                     results needs (the same against the actuated twin)
+    per size         per N_H: runs, success share per simulator, outcome agreement per pair
+    divergence       per pair the per-HAV equal-arc Fréchet distance, directed Hausdorff distance and the max
+                     time-aligned error before the first differing decision: median and 90th percentile, and
+                     their distributions as KDEs on a log10 axis (divergence.png, like the paper's path-deviation
+                     figure), the presets side by side
+    validity         (study "validity") the same against the parameter's value: agreement and unpredicted-event
+                     curves with 95 % intervals and the divergence medians (validity.png), and per preset a
+                     sentence saying where agreement first falls below `TRUST_AGREEMENT`
+
+Written to DIR/report/: runs.parquet, confusion.csv, events.csv, sizes.csv, divergence.csv (validity.csv),
+and the PNGs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pj_studies.stats import wilson_interval
+from pj_studies.validation import EVENTS, PAIRS, VALIDITY_PARAMETERS
+
+OUTCOME_ORDER = ("success", "deadlock", "livelock", "diverged")
+"""Rows and columns of a confusion matrix (error runs are left out of it)."""
+
+CONFUSION_PAIRS = ("twin_physics", "actuated_physics")
+"""The pairs with a confusion matrix: what the ideal twin and the actuated twin predict of the physics."""
+
+DIVERGENCE = (("frechet", "equal-arc Fréchet distance [m]"), ("hausdorff", "directed Hausdorff distance [m]"),
+              ("max_error_before_split", "max time-aligned error before the split [m]"))
+"""The per-HAV measures of the divergence figure and table, with their axis labels."""
+
+PAIR_LABELS = {"twin_physics": "ideal twin vs physics", "actuated_physics": "actuated twin vs physics",
+               "twin_actuated": "ideal twin vs actuated twin"}
+
+TRUST_AGREEMENT = 0.9
+"""Outcome agreement below which the validity sentence says the twin stops being trustworthy [-]."""
+
+PRESET_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
+
+
+@dataclass
+class ValidationReport:
+    text: str
+    files: list[Path]
+    confusion: pd.DataFrame
+    events: pd.DataFrame
+    divergence: pd.DataFrame
+    validity: pd.DataFrame | None = None
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+
+
+def _share(k: int, n: int) -> tuple[float, float, float]:
+    if n == 0:
+        return np.nan, np.nan, np.nan
+    low, high = wilson_interval(k, n)
+    return k / n, float(low), float(high)
+
+
+def _pct(share: float, low: float, high: float) -> str:
+    if not np.isfinite(share):
+        return "-"
+    return f"{100 * share:.1f} % [{100 * low:.1f}, {100 * high:.1f}]"
+
+
+def finished(runs: pd.DataFrame) -> pd.DataFrame:
+    """The runs whose task did not raise (their three simulators ran)."""
+    return runs[runs["outcome"] != "error"]
+
+
+def confusion_table(runs: pd.DataFrame, pair: str) -> pd.DataFrame:
+    """Per preset, one row per (A outcome, B outcome) with its count and share of the preset's runs (Wilson 95 %)."""
+    a, b = pair.split("_")
+    records = []
+    for name, group in finished(runs).groupby("preset", sort=False):
+        n = len(group)
+        counts = group.groupby([f"outcome_{a}", f"outcome_{b}"]).size()
+        for oa in OUTCOME_ORDER:
+            for ob in OUTCOME_ORDER:
+                k = int(counts.get((oa, ob), 0))
+                share, low, high = _share(k, n)
+                records.append({"preset": name, "pair": pair, "a": oa, "b": ob, "count": k, "runs": n,
+                                "share": share, "low": low, "high": high})
+    return pd.DataFrame.from_records(records)
+
+
+def agreement(runs: pd.DataFrame, pair: str) -> tuple[int, int]:
+    """(runs whose two outcomes agree, runs) of a pair."""
+    a, b = pair.split("_")
+    done = finished(runs)
+    return int((done[f"outcome_{a}"] == done[f"outcome_{b}"]).sum()), len(done)
+
+
+def unpredicted(runs: pd.DataFrame, reference: str = "twin") -> pd.Series:
+    """Per run: the physics had a safety event of a kind the `reference` run did not have."""
+    masks = [(runs[f"physics_{e}_events"] > 0) & (runs[f"{reference}_{e}_events"] == 0) for e in EVENTS]
+    return np.logical_or.reduce(masks) if masks else pd.Series(False, index=runs.index)
+
+
+def any_event(runs: pd.DataFrame, simulator: str) -> pd.Series:
+    return np.logical_or.reduce([runs[f"{simulator}_{e}_events"] > 0 for e in EVENTS])
+
+
+def event_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """Per group: runs with any safety event per simulator, and physics runs with an event the twin (actuated
+    twin) did not have; shares with Wilson 95 % intervals."""
+    records = []
+    for key, group in finished(runs).groupby(keys, sort=False):
+        key = key if isinstance(key, tuple) else (key,)
+        n = len(group)
+        record = dict(zip(keys, key, strict=True)) | {"runs": n}
+        columns = {f"{sim}_event_runs": any_event(group, sim) for sim in ("twin", "actuated", "physics")}
+        columns["unpredicted_by_twin"] = unpredicted(group, "twin")
+        columns["unpredicted_by_actuated"] = unpredicted(group, "actuated")
+        for name, mask in columns.items():
+            k = int(np.sum(mask))
+            share, low, high = _share(k, n)
+            record |= {name: k, f"{name}_share": share, f"{name}_low": low, f"{name}_high": high}
+        for pair in PAIRS:
+            k, _ = agreement(group, pair)
+            share, low, high = _share(k, n)
+            record |= {f"{pair}_agree": k, f"{pair}_agree_share": share, f"{pair}_agree_low": low,
+                       f"{pair}_agree_high": high}
+        for sim in ("twin", "actuated", "physics"):
+            record[f"{sim}_success_share"] = float((group[f"outcome_{sim}"] == "success").mean())
+        records.append(record)
+    return pd.DataFrame.from_records(records)
+
+
+def hav_divergence(runs: pd.DataFrame) -> pd.DataFrame:
+    """One row per (run, HAV, pair): preset, n_havs, parameter value and the per-HAV measures."""
+    frames = []
+    done = finished(runs)
+    for pair in PAIRS:
+        columns = [f"{pair}_{m}_hav" for m, _ in DIVERGENCE]
+        part = done[["run_id", "preset", "n_havs", "value", *columns]].explode(columns)
+        part = part.rename(columns={f"{pair}_{m}_hav": m for m, _ in DIVERGENCE}).assign(pair=pair)
+        frames.append(part)
+    table = pd.concat(frames, ignore_index=True)
+    for measure, _ in DIVERGENCE:
+        table[measure] = pd.to_numeric(table[measure], errors="coerce")
+    return table
+
+
+def divergence_table(havs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """Median and 90th percentile of each per-HAV measure per group and pair."""
+    records = []
+    for key, group in havs.groupby([*keys, "pair"], sort=False):
+        record = dict(zip([*keys, "pair"], key, strict=True)) | {"havs": len(group)}
+        for measure, _ in DIVERGENCE:
+            values = group[measure].dropna().to_numpy(dtype=float)
+            record[f"{measure}_median"] = float(np.median(values)) if len(values) else np.nan
+            record[f"{measure}_p90"] = float(np.percentile(values, 90)) if len(values) else np.nan
+        records.append(record)
+    return pd.DataFrame.from_records(records)
+
+
+# --- text ----------------------------------------------------------------------------------------------
+
+
+def format_confusion(table: pd.DataFrame, runs: pd.DataFrame) -> str:
+    lines = []
+    for (name, pair), group in table.groupby(["preset", "pair"], sort=False):
+        a, b = pair.split("_")
+        present = [o for o in OUTCOME_ORDER if group.loc[(group["a"] == o) | (group["b"] == o), "count"].sum()]
+        k, n = agreement(runs[runs["preset"] == name], pair)
+        lines.append(f"{name}: {a} (rows) vs {b} (columns), {n} runs; outcomes agree in {k} = "
+                     f"{_pct(*_share(k, n))}")
+        width = max(len(o) for o in present) if present else 8
+        cell = 24
+        lines.append(" " * (width + 2) + "".join(f"{o:>{cell}}" for o in present))
+        for oa in present:
+            row = group[group["a"] == oa].set_index("b")
+            texts = [f"{int(row.loc[ob, 'count'])} ({100 * row.loc[ob, 'share']:.0f} % "
+                     f"[{100 * row.loc[ob, 'low']:.0f}, {100 * row.loc[ob, 'high']:.0f}])" for ob in present]
+            lines.append(f"  {oa:<{width}}" + "".join(f"{t:>{cell}}" for t in texts))
+        lines.append("")
+    return "\n".join(lines).rstrip()
+
+
+def format_events(table: pd.DataFrame, keys: list[str]) -> str:
+    lines = []
+    for row in table.itertuples(index=False):
+        row = row._asdict()
+        label = ", ".join(f"{k} {row[k]}" for k in keys)
+        by_twin, by_actuated = (_pct(*(row[f"unpredicted_by_{ref}{suffix}"] for suffix in ("_share", "_low", "_high")))
+                                for ref in ("twin", "actuated"))
+        lines.append(f"{label} ({row['runs']} runs): safety events in twin {row['twin_event_runs']}, actuated "
+                     f"{row['actuated_event_runs']}, physics {row['physics_event_runs']} runs; physics runs with an "
+                     f"event the twin did not have: {row['unpredicted_by_twin']} = {by_twin}; the actuated twin did "
+                     f"not have: {row['unpredicted_by_actuated']} = {by_actuated}")
+    return "\n".join(lines)
+
+
+def format_sizes(table: pd.DataFrame) -> str:
+    columns = {"preset": "preset", "n_havs": "N_H", "runs": "runs", "twin_success_share": "twin ok",
+               "actuated_success_share": "actuated ok", "physics_success_share": "physics ok",
+               "twin_physics_agree_share": "agree twin-phys", "actuated_physics_agree_share": "agree act-phys"}
+    shown = table[list(columns)].rename(columns=columns).copy()
+    for column in ("twin ok", "actuated ok", "physics ok", "agree twin-phys", "agree act-phys"):
+        shown[column] = (100 * shown[column]).map(lambda v: f"{v:.1f} %")
+    return shown.to_string(index=False)
+
+
+def format_divergence(table: pd.DataFrame) -> str:
+    shown = table.copy()
+    for measure, _ in DIVERGENCE:
+        shown[measure] = [f"{m:.2f} / {p:.2f}" for m, p in zip(shown[f"{measure}_median"], shown[f"{measure}_p90"],
+                                                                 strict=True)]
+    keep = [c for c in shown.columns if not c.endswith(("_median", "_p90"))]
+    return shown[keep].to_string(index=False)
+
+
+# --- figures -------------------------------------------------------------------------------------------
+
+
+def _figure(width: float, height: float):
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), dpi=130, layout="constrained")
+
+
+def divergence_figure(havs: pd.DataFrame):
+    """KDEs of the per-HAV measures on a log10 axis: one column per pair, one row per measure, one curve per
+    controller preset (side by side in every panel)."""
+    from pj_studies.figures import kde
+
+    presets = list(dict.fromkeys(havs["preset"]))
+    fig = _figure(4.2 * len(PAIRS), 2.8 * len(DIVERGENCE))
+    axes = fig.subplots(len(DIVERGENCE), len(PAIRS), squeeze=False)
+    for row, (measure, label) in enumerate(DIVERGENCE):
+        values = havs[measure].to_numpy(dtype=float)
+        positive = values[np.isfinite(values) & (values > 0)]
+        low, high = (np.log10(positive.min()) - 0.3, np.log10(positive.max()) + 0.3) if len(positive) else (-3, 1)
+        grid = np.linspace(low, high, 300)
+        for col, pair in enumerate(PAIRS):
+            ax = axes[row, col]
+            for k, name in enumerate(presets):
+                chosen = havs[(havs["pair"] == pair) & (havs["preset"] == name)][measure].to_numpy(dtype=float)
+                chosen = chosen[np.isfinite(chosen) & (chosen > 0)]
+                if len(chosen) == 0:
+                    continue
+                logs = np.log10(chosen)
+                ax.plot(10**grid, kde(logs, grid), color=PRESET_COLORS[k % len(PRESET_COLORS)],
+                        label=f"{name} (n = {len(chosen)}, median {np.median(chosen):.2g} m)")
+                ax.axvline(np.median(chosen), color=PRESET_COLORS[k % len(PRESET_COLORS)], lw=0.8, ls=":")
+            ax.set_xscale("log")
+            ax.set_xlabel(label)
+            ax.set_ylabel("density per decade of the value [-]")
+            ax.set_title(PAIR_LABELS[pair], fontsize=10)
+            ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle("Divergence per HAV between the simulators (KDE on a log axis; dotted: medians)")
+    return fig
+
+
+def confusion_figure(table: pd.DataFrame, runs: pd.DataFrame):
+    """The confusion matrices as heatmaps: one row per pair, one column per preset; count and share per cell."""
+    presets = list(dict.fromkeys(table["preset"]))
+    fig = _figure(3.6 * len(presets), 3.2 * len(CONFUSION_PAIRS))
+    axes = fig.subplots(len(CONFUSION_PAIRS), len(presets), squeeze=False)
+    for row, pair in enumerate(CONFUSION_PAIRS):
+        a, b = pair.split("_")
+        for col, name in enumerate(presets):
+            ax = axes[row, col]
+            group = table[(table["pair"] == pair) & (table["preset"] == name)]
+            matrix = np.array([[group[(group["a"] == oa) & (group["b"] == ob)]["count"].sum() for ob in OUTCOME_ORDER]
+                               for oa in OUTCOME_ORDER])
+            n = max(1, int(matrix.sum()))
+            ax.imshow(matrix / n, cmap="Greys", vmin=0, vmax=1)
+            for i in range(len(OUTCOME_ORDER)):
+                for j in range(len(OUTCOME_ORDER)):
+                    share = matrix[i, j] / n
+                    ax.text(j, i, f"{matrix[i, j]}\n{100 * share:.0f} %", ha="center", va="center", fontsize=8,
+                            color="white" if share > 0.5 else "black")
+            ax.set_xticks(range(len(OUTCOME_ORDER)), OUTCOME_ORDER, fontsize=8)
+            ax.set_yticks(range(len(OUTCOME_ORDER)), OUTCOME_ORDER, fontsize=8)
+            ax.set_xlabel(f"outcome in {b}")
+            ax.set_ylabel(f"outcome in the {'ideal twin' if a == 'twin' else 'actuated twin'}")
+            k, total = agreement(runs[runs["preset"] == name], pair)
+            ax.set_title(f"{name}: agree {_pct(*_share(k, total))}", fontsize=9)
+    fig.suptitle("Outcome of the same scenario in a twin against MuJoCo (count, share of runs)")
+    return fig
+
+
+def validity_table(runs: pd.DataFrame, havs: pd.DataFrame) -> pd.DataFrame:
+    """Per (preset, value): runs, agreement per pair and unpredicted-event shares with intervals, divergence medians,
+    and the largest commanded lateral acceleration (median over runs)."""
+    events = event_table(runs, ["preset", "value"])
+    medians = divergence_table(havs, ["preset", "value"])
+    wide = medians.pivot_table(index=["preset", "value"], columns="pair",
+                               values=[f"{m}_median" for m, _ in DIVERGENCE]).reset_index()
+    wide.columns = ["_".join(str(c) for c in col if c) if isinstance(col, tuple) else col for col in wide.columns]
+    lateral = finished(runs).groupby(["preset", "value"])["physics_max_lateral_acceleration"].median()
+    table = events.merge(wide, on=["preset", "value"], how="left")
+    table["physics_max_lateral_acceleration_median"] = [lateral.get((p, v), np.nan)
+                                                        for p, v in zip(table["preset"], table["value"], strict=True)]
+    return table.sort_values(["preset", "value"], ignore_index=True)
+
+
+def validity_figure(table: pd.DataFrame, parameter: str):
+    """Agreement and unpredicted events (95 % intervals) and the divergence medians against the parameter."""
+    spec = VALIDITY_PARAMETERS[parameter]
+    presets = list(dict.fromkeys(table["preset"]))
+    fig = _figure(13, 3.6)
+    ax_agree, ax_events, ax_div = fig.subplots(1, 3)
+    for k, name in enumerate(presets):
+        color = PRESET_COLORS[k % len(PRESET_COLORS)]
+        group = table[table["preset"] == name].sort_values("value")
+        x = group["value"].to_numpy(dtype=float)
+        for pair, style in (("twin_physics", "-"), ("actuated_physics", "--")):
+            share = group[f"{pair}_agree_share"].to_numpy(dtype=float)
+            err = np.vstack([share - group[f"{pair}_agree_low"], group[f"{pair}_agree_high"] - share])
+            ax_agree.errorbar(x, 100 * share, yerr=100 * err, color=color, ls=style, marker="o", capsize=3,
+                              label=f"{name}: {PAIR_LABELS[pair]}")
+        share = group["unpredicted_by_twin_share"].to_numpy(dtype=float)
+        err = np.vstack([share - group["unpredicted_by_twin_low"], group["unpredicted_by_twin_high"] - share])
+        ax_events.errorbar(x, 100 * share, yerr=100 * err, color=color, marker="o", capsize=3, label=name)
+        for pair, style in (("twin_physics", "-"), ("actuated_physics", "--")):
+            column = f"frechet_median_{pair}"
+            if column in group:
+                ax_div.plot(x, group[column], color=color, ls=style, marker="o", label=f"{name}: {PAIR_LABELS[pair]}")
+    for ax in (ax_agree, ax_events, ax_div):
+        ax.set_xlabel(f"{parameter} {spec.symbol}")
+        if spec.labels:
+            ax.set_xticks(range(len(spec.labels)), spec.labels)
+    ax_agree.set_ylabel("runs with the same outcome [%]")
+    ax_agree.set_ylim(-5, 105)
+    ax_agree.axhline(100 * TRUST_AGREEMENT, color="0.6", lw=0.8, ls=":")
+    ax_agree.legend(fontsize=7)
+    ax_events.set_ylabel("physics runs with a safety event\nthe ideal twin did not have [%]")
+    ax_events.set_ylim(-5, 105)
+    ax_events.legend(fontsize=7)
+    ax_div.set_ylabel("median equal-arc Fréchet distance per HAV [m]")
+    ax_div.set_yscale("log")
+    ax_div.legend(fontsize=7)
+    fig.suptitle(f"Validity map over {parameter} ({spec.symbol}); 95 % Wilson intervals")
+    return fig
+
+
+def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
+    """Per preset: the values where the twin–physics outcome agreement falls below TRUST_AGREEMENT (its interval's
+    upper end below it: significantly), or that it does not within the values tried."""
+    spec = VALIDITY_PARAMETERS[parameter]
+    sentences = []
+    for name, group in table.groupby("preset", sort=False):
+        group = group.sort_values("value")
+        below = group[group["twin_physics_agree_high"] < TRUST_AGREEMENT]
+        nominal = group[group["value"] == spec.nominal]
+        reference = (f"at the nominal {spec.label(spec.nominal)} the outcomes agree in "
+                     f"{100 * nominal['twin_physics_agree_share'].iloc[0]:.0f} % of runs; ") if len(nominal) else ""
+        if below.empty:
+            tried = ", ".join(spec.label(v) for v in group["value"])
+            sentences.append(f"{parameter}, {name}: {reference}at no value tried ({tried}) is the twin–physics "
+                             f"agreement significantly below {100 * TRUST_AGREEMENT:.0f} %")
+        else:
+            values = ", ".join(f"{spec.label(v)} ({100 * s:.0f} %)" for v, s in
+                               zip(below["value"], below["twin_physics_agree_share"], strict=True))
+            sentences.append(f"{parameter}, {name}: {reference}the twin–physics agreement is significantly below "
+                             f"{100 * TRUST_AGREEMENT:.0f} % at {values}")
+    return sentences
+
+
+# --- the report ----------------------------------------------------------------------------------------
+
+
+def write_validation_report(data, out: Path, figures: bool = True) -> ValidationReport:
+    """Tables and figures of the validation study `data` (`pj_studies.loading.StudyData`) into `out`."""
+    runs = data.runs
+    files = [out / "runs.parquet"]
+    runs.to_parquet(files[0], index=False)
+    done = finished(runs)
+    errors = runs[runs["outcome"] == "error"]
+    sections = []
+    design = data.design
+    header = (f"controller presets: {', '.join(design.params)}; vehicles {', '.join(design.vehicle_presets)}; "
+              f"cap {data.design.max_steps:,} steps; N_H {', '.join(map(str, data.design.sizes))}; "
+              f"rho {', '.join(f'{d:g}' for d in data.design.densities)}")
+    if len(errors):
+        header += f"\n{len(errors)} runs raised, e.g. {errors.iloc[0]['run_id']}: {errors.iloc[0]['error']}"
+    sections.append(header)
+    if done.empty:
+        return ValidationReport("\n\n".join(sections + ["no finished runs yet"]), files, pd.DataFrame(),
+                                pd.DataFrame(), pd.DataFrame())
+    wall = done["wall_time_s"].to_numpy(dtype=float)
+    sections.append(f"time per run (three simulators and the measures): mean {wall.mean():.1f} s, median "
+                    f"{np.median(wall):.1f} s, max {wall.max():.1f} s over {len(done)} runs; "
+                    f"physics {done['physics_wall_time_s'].sum() / done['wall_time_s'].sum():.0%} of it")
+
+    confusion = pd.concat([confusion_table(runs, pair) for pair in CONFUSION_PAIRS], ignore_index=True)
+    events = event_table(runs, ["preset"])
+    sizes = event_table(runs, ["preset", "n_havs"]).sort_values(["preset", "n_havs"], ignore_index=True)
+    havs = hav_divergence(runs)
+    divergence = divergence_table(havs, ["preset"])
+    for name, table in (("confusion", confusion), ("events", events), ("sizes", sizes), ("divergence", divergence)):
+        path = out / f"{name}.csv"
+        table.to_csv(path, index=False)
+        files.append(path)
+    sections.append("Outcome confusion (count (share of the preset's runs [95 % Wilson interval])):\n"
+                    + format_confusion(confusion, runs))
+    sections.append("Safety events (runs with at least one; shares with 95 % Wilson intervals):\n"
+                    + format_events(events, ["preset"]))
+    sections.append("Per swarm size (success share per simulator; outcome agreement per pair):\n"
+                    + format_sizes(sizes))
+    sections.append("Divergence per HAV (median / 90th percentile [m]):\n" + format_divergence(divergence))
+    validity = None
+    if data.study == "validity":
+        validity = validity_table(runs, havs)
+        path = out / "validity.csv"
+        validity.to_csv(path, index=False)
+        files.append(path)
+        parameter = data.design.parameter
+        columns = ["preset", "value", "runs", "twin_physics_agree_share", "actuated_physics_agree_share",
+                   "unpredicted_by_twin_share", "frechet_median_twin_physics", "frechet_median_actuated_physics",
+                   "physics_max_lateral_acceleration_median"]
+        shown = validity[[c for c in columns if c in validity]].copy()
+        shown["value"] = shown["value"].map(VALIDITY_PARAMETERS[parameter].label)
+        sections.append(f"Validity map over {parameter} ({VALIDITY_PARAMETERS[parameter].symbol}):\n"
+                        + shown.to_string(index=False, float_format=lambda v: f"{v:.3g}")
+                        + "\n" + "\n".join(trust_sentences(validity, parameter)))
+    if figures:
+        drawn = [("confusion.png", confusion_figure(confusion, runs)), ("divergence.png", divergence_figure(havs))]
+        if validity is not None:
+            drawn.append(("validity.png", validity_figure(validity, data.design.parameter)))
+        for name, fig in drawn:
+            path = out / name
+            fig.savefig(path)
+            files.append(path)
+    return ValidationReport("\n\n".join(sections), files, confusion, events, divergence, validity,
+                            {"sizes": sizes, "havs": havs})
