@@ -16,7 +16,7 @@ import importlib
 import os
 import sys
 
-COMMANDS = ("twin", "mjcf", "identify", "view", "compare", "sweep", "study", "report")
+COMMANDS = ("twin", "mjcf", "identify", "view", "compare", "sweep", "swept_path", "study", "report")
 """Subcommand modules, in the order `pj --help` lists them."""
 
 

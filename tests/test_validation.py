@@ -158,3 +158,33 @@ def test_the_report_of_a_validation_study_has_its_confusion_matrices_events_and_
     assert "physics runs with an event the twin did not have" in text
     for name in ("confusion.csv", "events.csv", "divergence.csv", "confusion.png", "divergence.png"):
         assert (out / "report" / name).stat().st_size > 0
+
+
+# --- the swept path ------------------------------------------------------------------------------------------
+
+
+def test_the_kinematic_train_settles_on_the_closed_form_off_tracking_of_a_long_arc():
+    import math
+
+    from pj_mujoco.swept_path import TurnParams, kinematic_turn, steady_state_offtracking, turn_measures
+
+    spec = preset("baggage-2cart")
+    params = TurnParams(angle=math.radians(240.0))  # long enough for the carts to settle
+    measures = turn_measures(spec, kinematic_turn(spec, params), params)
+    # within 5 mm: the path is sampled every 2 cm and the distance taken to every fifth point (10 cm chords)
+    assert measures["off_tracking"] == pytest.approx(steady_state_offtracking(spec, params.radius), abs=5e-3)
+
+
+def test_physics_and_kinematics_sweep_the_same_path_on_the_low_speed_turn(capsys, tmp_path):
+    from pj_mujoco.swept_path import swept_path_table
+
+    table = swept_path_table(("baggage-1cart", "baggage-4cart")).set_index("preset")
+    # more carts cut further inside and sweep wider (on-axle chain: R_N falls with every trailer)
+    assert table.loc["baggage-4cart", "physics_off_tracking"] > table.loc["baggage-1cart", "physics_off_tracking"] + 0.5
+    assert table.loc["baggage-4cart", "physics_swept_width"] > table.loc["baggage-1cart", "physics_swept_width"]
+    # sphere wheels on dry ground creep by ~0.25° of slip (SPEC 9): at 1 m/s that is millimetres, not centimetres
+    for measure in ("off_tracking", "swept_width", "front_swing", "rear_swing"):
+        assert table[f"difference_{measure}"].abs().max() < 0.02
+    out = tmp_path / "swept.csv"
+    assert main(["swept-path", "--presets", "baggage-1cart", "--out", str(out)]) == 0
+    assert "baggage-1cart" in capsys.readouterr().out and out.stat().st_size > 0

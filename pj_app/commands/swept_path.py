@@ -1,0 +1,67 @@
+"""`pj swept-path`: low-speed off-tracking on a 12.5 m-radius 90° turn, MuJoCo against the kinematic model.
+
+    pj swept-path                                    every baggage preset (1-4 carts), printed
+    pj swept-path --presets baggage-4cart --radius 12.5 --out swept.csv
+
+Per vehicle preset: the off-tracking of the last axle, the swept width, the front and rear swing [m] of the
+kinematic model and of MuJoCo (the same Stanley steering on the front axle, the same body geometry), their
+difference, and the steady-state off-tracking of the on-axle chain (pj_mujoco/swept_path.py defines each).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from pj_app.commands import check_output_file, default
+from pj_mujoco.swept_path import TurnParams
+
+MEASURES = ("off_tracking", "swept_width", "front_swing", "rear_swing")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("swept-path", help="low-speed swept path on a 90° turn: physics vs kinematics",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--presets", default="baggage-1cart,baggage-2cart,baggage-3cart,baggage-4cart",
+                        help="vehicle presets (default %(default)s)")
+    parser.add_argument("--radius", type=float, default=default(TurnParams, "radius"),
+                        help="radius R of the front-axle path [m] (default %(default)s)")
+    parser.add_argument("--angle", type=float, default=math.degrees(default(TurnParams, "angle")),
+                        help="turn angle [deg] (default %(default)s)")
+    parser.add_argument("--speed", type=float, default=default(TurnParams, "speed"),
+                        help="speed [m/s] (default %(default)s)")
+    parser.add_argument("--timestep", type=float, default=None, help="MuJoCo timestep [s] (default: PhysicsParams')")
+    parser.add_argument("--out", default=None, metavar="FILE.csv", help="also write the table as CSV")
+    parser.set_defaults(run=run_command)
+
+
+def run_command(args) -> int:
+    from pj_mujoco.params import PhysicsParams
+    from pj_mujoco.swept_path import swept_path_table
+    from pj_mujoco.vehicle_spec import preset
+    from pj_studies.studies import parse_list
+
+    presets = parse_list(args.presets, str, "--presets")
+    for name in presets:
+        preset(name)
+    params = TurnParams(radius=args.radius, angle=math.radians(args.angle), speed=args.speed)
+    if args.timestep is not None:
+        PhysicsParams(timestep=args.timestep)
+    check_output_file(args.out, "--out")
+    table = swept_path_table(presets, params, args.timestep)
+    print(format_table(table))
+    if args.out:
+        table.to_csv(args.out, index=False)
+        print(f"written: {args.out}")
+    return 0
+
+
+def format_table(table) -> str:
+    """One line per preset: steady-state off-tracking, then per measure kinematic / physics / difference [m]."""
+    shown = table[["preset", "steady_state_off_tracking"]].copy()
+    for measure in MEASURES:
+        shown[measure] = [f"{k:.3f} / {p:.3f} / {d:+.3f}" for k, p, d in
+                          zip(table[f"kinematic_{measure}"], table[f"physics_{measure}"],
+                              table[f"difference_{measure}"], strict=True)]
+    return ("Low-speed turn: kinematic / physics / physics − kinematic [m]\n"
+            + shown.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
