@@ -51,6 +51,8 @@ Modelling choices (measured, see docs/physics_model.md and benchmarks/bench_phys
 - Wheels collide as spheres (sphere-plane contact, one point under the wheel centre) and look like
   cylinders. Steering a sphere about the vertical through its centre scrubs nothing; a cylinder
   collision wheel scrubs, slips 3-5 % and costs 4-7 solver iterations (SPEC 9).
+  `VehicleSpec.wheel_shape` = "cylinder" or "ellipsoid" makes those collision geoms instead (the validity map;
+  tests/test_wheel_shapes.py pins what each does open loop).
 - Contact filtering: wheels have contype 1 / conaffinity 0 and the ground contype 0 / conaffinity 1, so
   wheels touch the ground only; chassis and bodies are visual only (vehicles pass through each other:
   collisions are the controller's business and are measured, not simulated).
@@ -105,6 +107,10 @@ COLORS = {
 # A cylinder's axis is its local z; a wheel spins about y: rotate +90° about x. MuJoCo quaternion order
 # is (w, x, y, z).
 _WHEEL_QUAT = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)
+
+_WHEEL_GEOMS = {"sphere": mujoco.mjtGeom.mjGEOM_SPHERE, "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER,
+                "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID}
+"""The collision geom of each `VehicleSpec.wheel_shape`."""
 
 
 def yaw_quat(heading: float) -> tuple[float, float, float, float]:
@@ -237,7 +243,7 @@ def add_defaults(model: mujoco.MjSpec, spec: VehicleSpec) -> dict[str, mujoco.Mj
     bed.geom.rgba = COLORS["cart"]
 
     wheel = add("wheel")
-    wheel.geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+    wheel.geom.type = _WHEEL_GEOMS[spec.wheel_shape]
     wheel.geom.contype, wheel.geom.conaffinity = 1, 0
     wheel.geom.condim = 3
     wheel.geom.group = 3
@@ -397,6 +403,7 @@ def add_axle(
     if steer_range is not None:
         _require_class(f"add_axle {name}", classes["steer"], "joint", range=(-steer_range, steer_range))
     wheel_joints, steer_joints = [], []
+    shape = classes["wheel"].geom.type  # the vehicle's wheel_shape (add_defaults)
     for side, sign in (("left", 1.0), ("right", -1.0)):
         pos = (x, sign * track / 2, z)
         carrier = parent
@@ -412,7 +419,13 @@ def add_axle(
         wheel = carrier.add_body(name=wheel_name, pos=wheel_pos)
         _set_inertia(wheel, wheel_mass, (0, 0, 0), _wheel_inertia(wheel_mass, radius, width))
         wheel.add_joint(classes["wheel_spin"], name=wheel_name)
-        wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, 0, 0))
+        if shape == mujoco.mjtGeom.mjGEOM_SPHERE:
+            wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, 0, 0))
+        elif shape == mujoco.mjtGeom.mjGEOM_CYLINDER:  # its axis along the axle, like the tyre
+            wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, width / 2, 0),
+                           quat=_WHEEL_QUAT)
+        else:  # ellipsoid: semi-axes r in the wheel plane (x, z), half the tyre width along the axle (y)
+            wheel.add_geom(classes["wheel"], name=f"{wheel_name}/contact", size=(radius, width / 2, radius))
         wheel.add_geom(classes["tyre"], name=f"{wheel_name}/tyre", size=(radius, width / 2, 0), quat=_WHEEL_QUAT)
         wheel_joints.append(wheel_name)
     parent.add_site(classes["axle"], name=site, pos=(x, 0.0, z))

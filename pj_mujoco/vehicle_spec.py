@@ -46,6 +46,9 @@ from pj_core.checks import require_non_negative as _non_negative
 from pj_core.checks import require_positive as _positive
 from pj_core.vehicle import MAX_TRAILERS, HAVGeometry
 
+WHEEL_SHAPES = ("sphere", "cylinder", "ellipsoid")
+"""The collision shapes a wheel can have (`VehicleSpec.wheel_shape`; tests/test_wheel_shapes.py: what each does)."""
+
 MAX_CARTS = MAX_TRAILERS // 2
 """Every cart is two kinematic trailers and pj_core allows at most 10 trailers: 5 carts."""
 
@@ -335,8 +338,12 @@ class FrictionSpec:
 class VehicleSpec:
     """A baggage tractor towing carts front to back.
 
-    carts   (CartSpec, ...)  1..5 carts, the first hooked to the tractor
-    brakes  BrakeSpec | None the tractor's service brakes; None = none, the drive servo is the only brake
+    carts        (CartSpec, ...)  1..5 carts, the first hooked to the tractor
+    brakes       BrakeSpec | None the tractor's service brakes; None = none, the drive servo is the only brake
+    wheel_shape  -                the wheels' collision geom (`WHEEL_SHAPES`): "sphere" (the presets': one contact
+                                  point under the wheel centre), "cylinder" (the tyre's true shape: several contact
+                                  points across its width) or "ellipsoid" (radius r in the wheel plane, half the
+                                  tyre width across it); the visual tyre is a cylinder whatever the choice
     """
 
     tractor: TractorSpec = field(default_factory=TractorSpec)
@@ -344,9 +351,12 @@ class VehicleSpec:
     actuators: ActuatorLimits = field(default_factory=ActuatorLimits)
     friction: FrictionSpec = field(default_factory=FrictionSpec)
     brakes: BrakeSpec | None = field(default_factory=BrakeSpec)
+    wheel_shape: str = "sphere"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "carts", tuple(self.carts))
+        _require(self.wheel_shape in WHEEL_SHAPES, "VehicleSpec", "wheel_shape", self.wheel_shape,
+                 f"one of {', '.join(WHEEL_SHAPES)}")
         _require(1 <= len(self.carts) <= MAX_CARTS, "VehicleSpec", "carts", len(self.carts),
                  f"1..{MAX_CARTS} carts (2 kinematic trailers each, at most {MAX_TRAILERS})")
         for k, cart in enumerate(self.carts):
