@@ -34,7 +34,8 @@ def checks():
 
 def test_the_presets_keep_sphere_wheels_and_a_bad_shape_is_refused_by_name():
     assert preset("baggage-2cart").wheel_shape == "sphere"
-    with pytest.raises(ValueError, match=r"VehicleSpec\.wheel_shape must be one of sphere, cylinder, ellipsoid; got 'cube'"):
+    refused = r"VehicleSpec\.wheel_shape must be one of sphere, cylinder, ellipsoid; got 'cube'"
+    with pytest.raises(ValueError, match=refused):
         dataclasses.replace(preset("baggage-2cart"), wheel_shape="cube")
 
 
