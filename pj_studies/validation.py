@@ -43,6 +43,7 @@ from typing import Any
 
 import pyarrow as pa
 
+from pj_mujoco.vehicle_spec import WHEEL_SHAPES
 from pj_studies.runs import error_row, format_density, make_run_id
 from pj_studies.store import OUTCOMES
 from pj_studies.studies import _check_runs, check_densities, check_sizes, format_value
@@ -147,9 +148,6 @@ class ValidityParameter:
         except ValueError:
             raise ValueError(f"--values: {self.name} takes numbers ({self.symbol}); got {text!r}") from None
 
-
-WHEEL_SHAPES = ("sphere", "cylinder", "ellipsoid")
-"""The wheel collision shapes of the MJCF generator (`pj_mujoco.vehicle_spec.VehicleSpec.wheel_shape`)."""
 
 VALIDITY_PARAMETERS = {p.name: p for p in (
     ValidityParameter("friction", "μ [-]", "vehicle", 0.05, 1.5, (0.2, 0.3, 0.4, 0.6, 0.8, 1.0), 0.8),

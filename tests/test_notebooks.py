@@ -75,3 +75,17 @@ def test_the_comparison_notebook_runs_on_a_short_comparison(tmp_path, kernel, mo
     assert len(figures) >= 4, "paths, position error, speed and arc-length error should each be a figure"
     printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
     assert "three-havs comparison: 3 HAVs" in printed
+
+
+def test_the_validation_notebook_runs_on_a_tiny_validation_study(tmp_path, kernel, monkeypatch):
+    study = tmp_path / "validate"
+    assert main(["study", "validate", "--sizes", "1", "--runs", "1", "--max-steps", "60", "--vehicles",
+                 "baggage-1cart", "--workers", "1", "--no-progress", "--out", str(study)]) == 0
+    monkeypatch.setenv("PJ_VALIDATION_DIR", str(study))
+    notebook = execute_notebook(NOTEBOOKS / "validation.py", kernel, tmp_path)
+    outputs = [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert sum("image/png" in o.get("data", {}) for o in outputs) >= 2, "confusion and divergence figures"
+    printed = "".join(o.get("text", "") for o in outputs if o.get("output_type") == "stream")
+    assert "validate study: 2 of 2 runs finished" in printed
+    assert "twin (rows) vs physics (columns)" in printed
