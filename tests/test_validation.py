@@ -188,3 +188,42 @@ def test_physics_and_kinematics_sweep_the_same_path_on_the_low_speed_turn(capsys
     out = tmp_path / "swept.csv"
     assert main(["swept-path", "--presets", "baggage-1cart", "--out", str(out)]) == 0
     assert "baggage-1cart" in capsys.readouterr().out and out.stat().st_size > 0
+
+
+# --- the validity map --------------------------------------------------------------------------------------
+
+
+def _validity_runs(agree_by_value: dict[float, int], runs_per_value: int = 20):
+    """Runs of one preset over friction values: at each value `agree` runs where twin and physics agree."""
+    import pandas as pd
+
+    rows = []
+    for value, agree in agree_by_value.items():
+        for k in range(runs_per_value):
+            physics = "success" if k < agree else "deadlock"
+            row = {"run_id": f"validity/v{value}/seed{k:05d}", "preset": "p", "n_havs": 1, "value": value,
+                   "outcome": physics, "outcome_twin": "success", "outcome_actuated": physics,
+                   "outcome_physics": physics, "physics_max_lateral_acceleration": 3.0}
+            for sim in validation.SIMULATORS:
+                for event in validation.EVENTS:
+                    row[f"{sim}_{event}_events"] = 0
+            for pair in validation.PAIRS:
+                for measure in validation.HAV_MEASURES:
+                    row[f"{pair}_{measure}_hav"] = [0.1 / value]
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_below_the_trust_level():
+    from pj_studies.validation_report import hav_divergence, trust_sentences, validity_figure, validity_table
+
+    runs = _validity_runs({0.2: 8, 0.4: 17, 0.8: 20})
+    table = validity_table(runs, hav_divergence(runs)).set_index("value")
+    assert list(table["twin_physics_agree_share"]) == [0.4, 0.85, 1.0]
+    assert table.loc[0.2, "frechet_median_twin_physics"] == pytest.approx(0.5)
+    (sentence,) = trust_sentences(table.reset_index(), "friction")
+    # 8/20 is significantly below 90 %; 17/20 (interval up to 95 %) is not
+    assert "significantly below 90 % at 0.2 (40 %)" in sentence and "0.4" not in sentence.split(" at ", 2)[-1]
+    assert "at the nominal 0.8 the outcomes agree in 100 %" in sentence
+    figure = validity_figure(table.reset_index(), "friction")
+    assert any("μ" in ax.get_xlabel() for ax in figure.axes)
