@@ -289,8 +289,9 @@ def _identity(task: ValidationTask) -> dict[str, Any]:
 
 
 def max_lateral_acceleration(trace: dict[str, Any], scenario) -> float | None:
-    """max over steps and HAVs of the commanded a_lat = v² tan|φ| / l0 [m/s²] (the no-slip model's lateral
-    acceleration of the tractor's rear axle; None without a trace)."""
+    """max over steps and HAVs of the commanded a_lat = v_ref² tan|φ_ref| / l0 [m/s²]: the no-slip model's lateral
+    acceleration of the tractor's rear axle at the decision's references (the trace's v and φ; in the actuated twin
+    and the physics the shaped speed trails a rising reference). None without a trace."""
     import numpy as np
 
     if not trace:

@@ -13,11 +13,14 @@ Over the finished runs whose task did not raise (outcome "error" counted apart),
                      time-aligned error before the first differing decision: median and 90th percentile, and
                      their distributions as KDEs on a log10 axis (divergence.png, like the paper's path-deviation
                      figure), the presets side by side
+    lateral          per bin of the largest commanded lateral acceleration over μ g (a_lat = v² tan|φ| / l0):
+                     outcome agreement and the median Fréchet distance; above 1 the no-slip model asks the tyres for
+                     more than Coulomb friction carries
     validity         (study "validity") the same against the parameter's value: agreement and unpredicted-event
                      curves with 95 % intervals and the divergence medians (validity.png), and per preset a
                      sentence saying where agreement first falls below `TRUST_AGREEMENT`
 
-Written to DIR/report/: runs.parquet, confusion.csv, events.csv, sizes.csv, divergence.csv (validity.csv),
+Written to DIR/report/: runs.parquet, confusion.csv, events.csv, sizes.csv, divergence.csv, lateral.csv (validity.csv),
 and the PNGs.
 """
 
@@ -165,6 +168,54 @@ def divergence_table(havs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
             record[f"{measure}_p90"] = float(np.percentile(values, 90)) if len(values) else np.nan
         records.append(record)
     return pd.DataFrame.from_records(records)
+
+
+LATERAL_BINS = (0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, float("inf"))
+"""Bin edges of the commanded lateral acceleration relative to μ g [-] (`lateral_table`)."""
+
+GRAVITY = 9.81
+
+
+def friction_of(runs: pd.DataFrame, nominal: float = 0.8) -> np.ndarray:
+    """μ of each run's physics: the value of a friction validity map, else the presets' `nominal` (0.8)."""
+    mu = np.full(len(runs), nominal)
+    if "parameter" in runs:
+        is_friction = (runs["parameter"] == "friction").to_numpy()
+        mu[is_friction] = runs["value"].to_numpy(dtype=float)[is_friction]
+    return mu
+
+
+def lateral_table(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per preset and bin of the largest commanded lateral acceleration relative to what the ground can carry,
+    a_lat / (μ g) with a_lat = max v_ref² tan|φ_ref| / l0 of the physics run's decisions (the references; the
+    physical controller checks friction at the speed it can reach, below a rising reference, so for it this
+    overstates what the tyres were asked for): runs, twin–physics and actuated–physics
+    outcome agreement (Wilson 95 %), median whole-run equal-arc Fréchet distance (max over the run's HAVs)."""
+    done = finished(runs)
+    ratio = done["physics_max_lateral_acceleration"].to_numpy(dtype=float) / (friction_of(done) * GRAVITY)
+    bins = pd.cut(ratio, LATERAL_BINS, right=False)
+    records = []
+    for (name, interval), group in done.groupby([done["preset"], bins], sort=True, observed=True):
+        record = {"preset": name, "a_lat_over_mu_g": str(interval), "runs": len(group)}
+        for pair in CONFUSION_PAIRS:
+            k, n = agreement(group, pair)
+            record[f"{pair}_agree_share"], record[f"{pair}_agree_low"], record[f"{pair}_agree_high"] = _share(k, n)
+            record[f"{pair}_frechet_max_median"] = float(group[f"{pair}_frechet_max"].median())
+        records.append(record)
+    return pd.DataFrame.from_records(records)
+
+
+def format_lateral(table: pd.DataFrame) -> str:
+    lines = []
+    for row in table.to_dict("records"):
+        twin, actuated = (_pct(*(row[f"{pair}_agree{s}"] for s in ("_share", "_low", "_high")))
+                          for pair in CONFUSION_PAIRS)
+        row = pd.Series(row)
+        lines.append(f"{row.preset}, a_lat/(μg) in {row.a_lat_over_mu_g}: {row.runs} runs; outcomes agree twin–physics "
+                     f"{twin}, actuated–physics {actuated}; "
+                     f"median Fréchet twin–physics {row.twin_physics_frechet_max_median:.2f} m, actuated–physics "
+                     f"{row.actuated_physics_frechet_max_median:.2f} m")
+    return "\n".join(lines)
 
 
 # --- text ----------------------------------------------------------------------------------------------
@@ -414,6 +465,12 @@ def write_validation_report(data, out: Path, figures: bool = True) -> Validation
     sections.append("Per swarm size (success share per simulator; outcome agreement per pair):\n"
                     + format_sizes(sizes))
     sections.append("Divergence per HAV (median / 90th percentile [m]):\n" + format_divergence(divergence))
+    lateral = lateral_table(runs)
+    lateral.to_csv(out / "lateral.csv", index=False)
+    files.append(out / "lateral.csv")
+    sections.append("Against the largest lateral acceleration the controller commanded, relative to what the ground "
+                    "carries (a_lat = v_ref² tan|φ_ref| / l0 of the physics run's decisions, μ g; for the physical "
+                    "preset the references overstate it):\n" + format_lateral(lateral))
     validity = None
     if data.study == "validity":
         validity = validity_table(runs, havs)

@@ -227,3 +227,18 @@ def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_b
     assert "at the nominal 0.8 the outcomes agree in 100 %" in sentence
     figure = validity_figure(table.reset_index(), "friction")
     assert any("μ" in ax.get_xlabel() for ax in figure.axes)
+
+
+def test_runs_are_binned_by_the_commanded_lateral_acceleration_over_what_friction_carries():
+    from pj_studies.validation_report import GRAVITY, lateral_table
+
+    runs = _hand_made_runs()
+    runs["physics_max_lateral_acceleration"] = [0.1, 0.2, 1.1, 1.2]
+    runs["physics_max_lateral_acceleration"] *= 0.8 * GRAVITY  # multiples of μ g at the presets' μ = 0.8
+    for pair in ("twin_physics", "actuated_physics"):
+        runs[f"{pair}_frechet_max"] = [0.1, 0.1, 5.0, 7.0]
+    table = lateral_table(runs).set_index("a_lat_over_mu_g")
+    assert list(table["runs"]) == [2, 2]
+    assert table.loc["[1.0, 1.25)", "twin_physics_agree_share"] == 0.5  # run 2 agrees (deadlock), run 3 does not
+    assert table.loc["[0.0, 0.25)", "twin_physics_frechet_max_median"] == 0.1
+    assert table.loc["[1.0, 1.25)", "twin_physics_frechet_max_median"] == 6.0
