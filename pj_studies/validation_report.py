@@ -364,12 +364,15 @@ def validity_figure(table: pd.DataFrame, parameter: str):
     """Agreement and unpredicted events (95 % intervals) and the divergence medians against the parameter."""
     spec = VALIDITY_PARAMETERS[parameter]
     presets = list(dict.fromkeys(table["preset"]))
-    fig = _figure(13, 3.6)
+    fig = _figure(13, 4.0)
+    values = table["value"].to_numpy(dtype=float)
+    finite = values[np.isfinite(values)]
+    dodge = 0.012 * (np.ptp(finite) if len(finite) > 1 and np.ptp(finite) > 0 else 1.0)  # presets side by side
     ax_agree, ax_events, ax_div = fig.subplots(1, 3)
     for k, name in enumerate(presets):
         color = PRESET_COLORS[k % len(PRESET_COLORS)]
         group = table[table["preset"] == name].sort_values("value")
-        x = group["value"].to_numpy(dtype=float)
+        x = group["value"].to_numpy(dtype=float) + (k - (len(presets) - 1) / 2) * dodge
         for pair, style in (("twin_physics", "-"), ("actuated_physics", "--")):
             share = group[f"{pair}_agree_share"].to_numpy(dtype=float)
             err = np.vstack([share - group[f"{pair}_agree_low"], group[f"{pair}_agree_high"] - share])
@@ -393,7 +396,7 @@ def validity_figure(table: pd.DataFrame, parameter: str):
     ax_events.set_ylabel("physics runs with a safety event\nthe ideal twin did not have [%]")
     ax_events.set_ylim(-5, 105)
     ax_events.legend(fontsize=7)
-    ax_div.set_ylabel("median equal-arc Fréchet distance per HAV [m]")
+    ax_div.set_ylabel("median Fréchet distance per HAV [m]")
     ax_div.set_yscale("log")
     ax_div.legend(fontsize=7)
     fig.suptitle(f"Validity map over {parameter} ({spec.symbol}); 95 % Wilson intervals")
@@ -416,8 +419,8 @@ def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
             sentences.append(f"{parameter}, {name}: {reference}at no value tried ({tried}) is the twin–physics "
                              f"agreement significantly below {100 * TRUST_AGREEMENT:.0f} %")
         else:
-            values = ", ".join(f"{spec.label(v)} ({100 * s:.0f} %)" for v, s in
-                               zip(below["value"], below["twin_physics_agree_share"], strict=True))
+            values = ", ".join(f"{spec.label(v)} ({100 * s:.0f} % of {n} runs)" for v, s, n in
+                               zip(below["value"], below["twin_physics_agree_share"], below["runs"], strict=True))
             sentences.append(f"{parameter}, {name}: {reference}the twin–physics agreement is significantly below "
                              f"{100 * TRUST_AGREEMENT:.0f} % at {values}")
     return sentences

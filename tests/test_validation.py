@@ -223,7 +223,8 @@ def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_b
     assert table.loc[0.2, "frechet_median_twin_physics"] == pytest.approx(0.5)
     (sentence,) = trust_sentences(table.reset_index(), "friction")
     # 8/20 is significantly below 90 %; 17/20 (interval up to 95 %) is not
-    assert "significantly below 90 % at 0.2 (40 %)" in sentence and "0.4" not in sentence.split(" at ", 2)[-1]
+    assert "significantly below 90 % at 0.2 (40 % of 20 runs)" in sentence
+    assert "0.4" not in sentence.split(" at ", 2)[-1]
     assert "at the nominal 0.8 the outcomes agree in 100 %" in sentence
     figure = validity_figure(table.reset_index(), "friction")
     assert any("μ" in ax.get_xlabel() for ax in figure.axes)
