@@ -437,7 +437,8 @@ def test_pj_mjcf_regenerates_models_into_a_folder(tmp_path):
 
 
 def test_pj_mjcf_refuses_an_unknown_preset_naming_the_known_ones():
-    with pytest.raises(ValueError, match="known presets: \\['baggage-2cart', 'baggage-4cart'\\]"):
+    with pytest.raises(ValueError, match="known presets: \\['baggage-1cart', 'baggage-2cart', 'baggage-3cart', "
+                                         "'baggage-4cart'\\]"):
         _command("mjcf", "--preset", "tug", "--out", "unused.xml")
 
 

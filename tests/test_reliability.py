@@ -440,7 +440,7 @@ def test_a_part_that_does_not_read_back_is_never_put_in_place(tmp_path, monkeypa
     store = StudyStore(tmp_path)
     store.prepare()
     task = design().tasks()[0]
-    monkeypatch.setattr(store_module, "_read_part", lambda path, run_id: (None, "unreadable (simulated)"))
+    monkeypatch.setattr(store_module, "_read_part", lambda path, run_id, *schema: (None, "unreadable (simulated)"))
     with pytest.raises(OSError, match="does not read back: unreadable"):
         store.write_row(fake_execute(task))
     assert list((tmp_path / "runs").rglob("*")) == [tmp_path / "runs" / task.cell]
