@@ -243,3 +243,20 @@ def test_runs_are_binned_by_the_commanded_lateral_acceleration_over_what_frictio
     assert table.loc["[1.0, 1.25)", "twin_physics_agree_share"] == 0.5  # run 2 agrees (deadlock), run 3 does not
     assert table.loc["[0.0, 0.25)", "twin_physics_frechet_max_median"] == 0.1
     assert table.loc["[1.0, 1.25)", "twin_physics_frechet_max_median"] == 6.0
+
+
+def test_a_validity_study_over_the_wheel_shape_runs_the_cylinder_wheels_and_maps_them(tmp_path, capsys):
+    out = tmp_path / "shapes"
+    assert main(["study", "validity", "--parameter", "wheel_shape", "--values", "sphere,cylinder", "--sizes", "1",
+                 "--runs", "1", "--max-steps", "30", "--presets", "baggage-tractor", "--vehicles", "baggage-1cart",
+                 "--workers", "1", "--no-progress", "--out", str(out)]) == 0
+    runs = load_study(out).runs.set_index("value_label")
+    assert list(runs.index) == ["sphere", "cylinder"] and (runs["parameter"] == "wheel_shape").all()
+    # the same scenario and controller: the twins agree with themselves, the physics vehicles differ
+    assert runs.loc["sphere", "twin_actuated_frechet_max"] == runs.loc["cylinder", "twin_actuated_frechet_max"]
+    assert runs.loc["sphere", "twin_physics_frechet_max"] != runs.loc["cylinder", "twin_physics_frechet_max"]
+    capsys.readouterr()
+    assert main(["report", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "Validity map over wheel_shape (wheel collision shape)" in text and "wheel_shape, baggage-tractor:" in text
+    assert (out / "report" / "validity.png").stat().st_size > 0
