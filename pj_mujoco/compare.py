@@ -51,6 +51,7 @@ from pj_core.twin import Twin
 from pj_mujoco.actuated import actuated_twin
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 from pj_mujoco.scene import PhysicsDiverged, PhysicsScene
+from pj_mujoco.vehicle_spec import VehicleSpec
 
 SIMULATORS = ("twin", "actuated", "physics")
 """Every simulator the harness runs, in the order tables list them."""
@@ -284,7 +285,8 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
             on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
-            controller: ControllerSpec | None = None, on_scene=None) -> Comparison:
+            controller: ControllerSpec | None = None, on_scene=None,
+            specs: Sequence[VehicleSpec] | None = None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
@@ -294,6 +296,9 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     controller: None = PreventJack with `params`, or a controller by import path (`pj_core.protocol`), the same
     in every simulator.
     on_scene(scene): called with the `PhysicsScene` before it runs (a video attaches to its model and data).
+    specs: the physical vehicles of the physics run, one per HAV (default: each HAV's preset). Both twins keep
+    the HAVs' presets (their identified actuators and limits): a spec that differs from its preset is a real
+    vehicle that differs from the nominal one the kinematic side assumes (the validity map, issue 14).
     """
     unknown = [s for s in simulators if s not in SIMULATORS]
     if unknown or len(set(simulators)) < 2:
@@ -322,7 +327,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
                     context_hav=context_hav, on_step=step)
             else:
                 try:
-                    scene = PhysicsScene(scenario, params, run, physics, controller=controller)
+                    scene = PhysicsScene(scenario, params, run, physics, specs=specs, controller=controller)
                     if on_scene is not None:
                         on_scene(scene)
                     runs[name] = scene.run(context_hav=context_hav, on_step=step)

@@ -302,6 +302,19 @@ CLI_CASES = [
     (["study", "params", "--seed-base", "-5", "--out", "{tmp}/s"], "--seed-base"),
     (["study", "params", "--preset-out", "{tmp}", "--out", "{tmp}/s"], "--preset-out"),
     (["study", "swarm", "--out", "{file}"], "output folder"),
+    (["study", "validate", "--world", "torus", "--out", "{tmp}/s"], "plane world"),
+    (["study", "validate", "--runs", "0", "--out", "{tmp}/s"], "--runs"),
+    (["study", "validate", "--max-steps", "0", "--out", "{tmp}/s"], "--max-steps"),
+    (["study", "validate", "--presets", "no-such-preset", "--out", "{tmp}/s"], "unknown preset"),
+    (["study", "validate", "--vehicles", "baggage-99cart", "--out", "{tmp}/s"], "unknown vehicle preset"),
+    (["study", "validate", "--densities", "0", "--out", "{tmp}/s"], "--densities"),
+    (["study", "validity", "--parameter", "no-such", "--out", "{tmp}/s"], "no-such"),
+    (["study", "validity", "--parameter", "hitch_offset", "--values", "2", "--out", "{tmp}/s"], "hitch_offset"),
+    (["study", "validity", "--parameter", "acceleration", "--values", "0", "--out", "{tmp}/s"], "acceleration"),
+    (["study", "validity", "--parameter", "friction", "--values", "nan", "--out", "{tmp}/s"], "friction"),
+    (["swept-path", "--presets", "baggage-99cart"], "unknown vehicle preset"),
+    (["swept-path", "--radius", "-1"], "radius"),
+    (["swept-path", "--out", "{tmp}"], "--out"),
     (["report", "{tmp}/no-study"], "no study folder"),
     (["report", "{tmp}"], "not a study folder"),
 ]
@@ -427,7 +440,7 @@ def test_a_part_that_does_not_read_back_is_never_put_in_place(tmp_path, monkeypa
     store = StudyStore(tmp_path)
     store.prepare()
     task = design().tasks()[0]
-    monkeypatch.setattr(store_module, "_read_part", lambda path, run_id: (None, "unreadable (simulated)"))
+    monkeypatch.setattr(store_module, "_read_part", lambda path, run_id, *schema: (None, "unreadable (simulated)"))
     with pytest.raises(OSError, match="does not read back: unreadable"):
         store.write_row(fake_execute(task))
     assert list((tmp_path / "runs").rglob("*")) == [tmp_path / "runs" / task.cell]
