@@ -120,12 +120,9 @@ def build_design(args):
     from pj_core.params import load_preset
     from pj_studies import studies
 
-    controller = controller_spec(args)
     if args.study in ("validate", "validity"):
-        if controller is not None:
-            raise ValueError(f"--controller: the {args.study} study runs PreventJack's presets (--params); "
-                             "it takes no other controller yet")
         return build_validation_design(args)
+    controller = controller_spec(args)
     params = load_preset(args.params)
     common = {"params": params.to_dict(), "params_name": str(args.params), "world": args.world,
               "seed_base": args.seed_base, "controller": None if controller is None else controller.to_dict()}
