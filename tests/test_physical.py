@@ -252,6 +252,7 @@ def blocked_all_round(params=PHYSICAL):
     """HAV 0 with HAV 1 standing 0.2 m beyond footprint contact ahead: every moving action is blocked."""
     controller = PreventJack([TRUCK, TRUCK], params)
     obs = observe([[0.0, 0.0], [12.2, 0.0]], [[0.0, 0.0], [0.0, 0.0]], active=[True, False])
+    controller.previous_positions = obs.rear_axle.copy()  # not the first step: both known to stand
     return controller, obs
 
 
