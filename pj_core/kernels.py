@@ -769,6 +769,20 @@ def select(index, active, fine, filtered, blocked, may_collide, positions, headi
         flags[EVADING, i] = flags[NEAR, i] and abs(steering - floats[TARGET, i]) > cell
 
 
+@_jit
+def commands_within(speed, steering, n, speed_limit, steering_limit, tolerance):
+    """True when speed and steering are (n,) finite commands in [−tolerance, speed_limit] and
+    [−steering_limit, steering_limit] (protocol.checked_decision's checks, passed; False: let it name the fault)."""
+    if speed.ndim != 1 or steering.ndim != 1 or speed.shape[0] != n or steering.shape[0] != n:
+        return False
+    for i in range(n):
+        v, phi = speed[i], steering[i]
+        if not (math.isfinite(v) and math.isfinite(phi) and -tolerance <= v <= speed_limit
+                and abs(phi) <= steering_limit):
+            return False
+    return True
+
+
 # -- the run judge ---------------------------------------------------------------------------------------
 @_jit
 def judge(rear_axle, headings, valid, radii, goals, stage, limit, torus, size, arrival_distance, arrival_heading,
