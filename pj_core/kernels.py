@@ -274,6 +274,10 @@ def sample_path(starts, signs, bounds, radius, length, n):
     """
     out = np.empty((n + 1, 4))
     spacing = length / n
+    # sin and cos of each segment's start heading, once (the same values the reference computes per sample)
+    sin0, cos0 = np.empty(3), np.empty(3)
+    for k in range(3):
+        sin0[k], cos0[k] = math.sin(starts[k, 2]), math.cos(starts[k, 2])
     for i in range(n + 1):
         if spacing == 0.0:
             s = (i / n) * length + 0.0
@@ -288,11 +292,11 @@ def sample_path(starts, signs, bounds, radius, length, n):
         x0, y0, heading0 = starts[segment, 0], starts[segment, 1], starts[segment, 2]
         heading = heading0 + sign * u / radius
         if sign != 0:
-            out[i, 0] = x0 + sign * radius * (math.sin(heading) - math.sin(heading0))
-            out[i, 1] = y0 - sign * radius * (math.cos(heading) - math.cos(heading0))
+            out[i, 0] = x0 + sign * radius * (math.sin(heading) - sin0[segment])
+            out[i, 1] = y0 - sign * radius * (math.cos(heading) - cos0[segment])
         else:
-            out[i, 0] = x0 + u * math.cos(heading0)
-            out[i, 1] = y0 + u * math.sin(heading0)
+            out[i, 0] = x0 + u * cos0[segment]
+            out[i, 1] = y0 + u * sin0[segment]
         out[i, 2] = heading
         out[i, 3] = s
     return out
