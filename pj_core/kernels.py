@@ -274,6 +274,10 @@ def sample_path(starts, signs, bounds, radius, length, n):
     """
     out = np.empty((n + 1, 4))
     spacing = length / n
+    # sin and cos of each segment's start heading, once (the same values the reference computes per sample)
+    sin0, cos0 = np.empty(3), np.empty(3)
+    for k in range(3):
+        sin0[k], cos0[k] = math.sin(starts[k, 2]), math.cos(starts[k, 2])
     for i in range(n + 1):
         if spacing == 0.0:
             s = (i / n) * length + 0.0
@@ -288,11 +292,11 @@ def sample_path(starts, signs, bounds, radius, length, n):
         x0, y0, heading0 = starts[segment, 0], starts[segment, 1], starts[segment, 2]
         heading = heading0 + sign * u / radius
         if sign != 0:
-            out[i, 0] = x0 + sign * radius * (math.sin(heading) - math.sin(heading0))
-            out[i, 1] = y0 - sign * radius * (math.cos(heading) - math.cos(heading0))
+            out[i, 0] = x0 + sign * radius * (math.sin(heading) - sin0[segment])
+            out[i, 1] = y0 - sign * radius * (math.cos(heading) - cos0[segment])
         else:
-            out[i, 0] = x0 + u * math.cos(heading0)
-            out[i, 1] = y0 + u * math.sin(heading0)
+            out[i, 0] = x0 + u * cos0[segment]
+            out[i, 1] = y0 + u * sin0[segment]
         out[i, 2] = heading
         out[i, 3] = s
     return out
@@ -767,6 +771,20 @@ def select(index, active, fine, filtered, blocked, may_collide, positions, headi
             speed, steering = 0.0, 0.0
         floats[SPEED, i], floats[STEERING, i], flags[FAILED, i] = speed, steering, failed
         flags[EVADING, i] = flags[NEAR, i] and abs(steering - floats[TARGET, i]) > cell
+
+
+@_jit
+def commands_within(speed, steering, n, speed_limit, steering_limit, tolerance):
+    """True when speed and steering are (n,) finite commands in [−tolerance, speed_limit] and
+    [−steering_limit, steering_limit] (protocol.checked_decision's checks, passed; False: let it name the fault)."""
+    if speed.ndim != 1 or steering.ndim != 1 or speed.shape[0] != n or steering.shape[0] != n:
+        return False
+    for i in range(n):
+        v, phi = speed[i], steering[i]
+        if not (math.isfinite(v) and math.isfinite(phi) and -tolerance <= v <= speed_limit
+                and abs(phi) <= steering_limit):
+            return False
+    return True
 
 
 # -- the run judge ---------------------------------------------------------------------------------------
