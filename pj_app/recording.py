@@ -30,7 +30,8 @@ kinematic segment (0 = truck/tractor, j = trailer j: the trace's `theta_<j>`, pj
     world/<sim>/chains/v<i>               LineStrips2D         the polygonal chain through the axles (eq. 6)
     context/<sim>/v<i>/map                Image (RGB)          merged filtered interest C_F over (v, φ),
                                                                blocked cells red; rows = speeds (fastest at
-                                                               the top), columns = steerings (left turn left)
+                                                               the top), columns = steerings (left turn
+                                                               left); a static scale: CONTEXT_CELL per cell
     context/<sim>/v<i>/axes               static Points2D      axis labels and legend of the map
     context/<sim>/v<i>/action             Points2D             the executed action (v, φ) on the map
     signals/v<i>/speed/<sim>              Scalars              v command and actual [m/s]
@@ -770,10 +771,15 @@ def _log_planned_paths(rec, sim: str, paths, world: World, dt: float, rgb) -> No
         )
 
 
+CONTEXT_CELL = 10.0
+"""Size of one context-map cell in its view's units (the image is scaled up so that labels fit around it)."""
+
+
 def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any], dt: float,
                      columns: Mapping[str, np.ndarray] | None = None) -> None:
-    """One HAV's context maps over time as an RGB image per step (see `context_image`), labelled axes and a
-    legend (static), and the executed action (v, φ) of each step from the trace `columns` if given."""
+    """One HAV's context maps over time as an RGB image per step (see `context_image`) with cells
+    CONTEXT_CELL units wide, labelled axes (static), and the executed action (v, φ) of each step from the
+    trace `columns` if given."""
     speeds, steerings = maps.get("speeds"), maps.get("steerings")
     frames = context_image(maps["filtered"], maps["blocked"], speeds, steerings)
     if len(frames) == 0:
@@ -782,20 +788,21 @@ def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any],
     hav = int(maps["hav"])
     base = context_path(sim, hav)
     steps = np.asarray(maps["steps"], dtype=np.int64)
+    cell = CONTEXT_CELL
     image_format = rr.components.ImageFormat(width=width, height=height, color_model="RGB", channel_datatype="U8")
+    rec.log(f"{base}/map", rr.Transform3D(scale=(cell, cell, 1.0)), static=True)
     rec.log(f"{base}/map", rr.Image.from_fields(format=image_format, magnification_filter="Nearest"), static=True)
     rec.send_columns(f"{base}/map", indexes=_indexes(steps, dt),
                      columns=rr.Image.columns(buffer=frames.reshape(len(frames), -1)))
     if speeds is None or steerings is None:
         return
-    speeds_sorted = np.sort(np.asarray(speeds, dtype=float))[::-1]
-    steer_sorted = np.degrees(np.sort(np.asarray(steerings, dtype=float))[::-1])
-    positions = [[-0.15, r + 0.5] for r in range(height)] + [[c + 0.5, height + 0.15] for c in range(width)]
-    labels = [f"v {v:g}" for v in speeds_sorted] + [f"φ {p:+.0f}°" for p in steer_sorted]
-    positions += [[width / 2, -0.35], [width / 2, height + 0.75]]
-    labels += ["rows: speed v [m/s] · columns: steering φ [deg] (left turn left)",
-               "green: interest C_F (brighter = higher) · red: blocked (B) · ○ executed action"]
-    rec.log(f"{base}/axes", rr.Points2D(positions, radii=[0.02], colors=[(200, 200, 200)], labels=labels,
+    v_high, v_low = float(np.max(speeds)), float(np.min(speeds))
+    phi_high, phi_low = np.degrees(float(np.max(steerings))), np.degrees(float(np.min(steerings)))
+    positions = [[-0.9 * cell, 0.5 * cell], [-0.9 * cell, (height - 0.5) * cell],
+                 [0.5 * cell, (height + 0.4) * cell], [(width - 0.5) * cell, (height + 0.4) * cell],
+                 [0.5 * width * cell, (height + 0.4) * cell], [-0.9 * cell, 0.5 * height * cell]]
+    labels = [f"{v_high:g} m/s", f"{v_low:g} m/s", f"{phi_high:+.0f}°", f"{phi_low:+.0f}°", "φ [deg] →", "v ↑"]
+    rec.log(f"{base}/axes", rr.Points2D(positions, radii=[0.01], colors=[(200, 200, 200)], labels=labels,
                                         show_labels=True), static=True)
     if columns is None:
         return
@@ -806,11 +813,11 @@ def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any],
         return
     take = np.array([r for _, r in chosen])
     pixels = action_pixels(np.asarray(columns["v"], dtype=float)[take], np.asarray(columns["phi"], dtype=float)[take],
-                           speeds, steerings)
+                           speeds, steerings) * cell
     finite = np.isfinite(pixels).all(axis=-1)
     if not finite.any():
         return
-    rec.log(f"{base}/action", rr.Points2D.from_fields(radii=[0.12], colors=[(255, 255, 255)]), static=True)
+    rec.log(f"{base}/action", rr.Points2D.from_fields(radii=[0.15 * cell], colors=[(255, 255, 255)]), static=True)
     rec.send_columns(f"{base}/action", indexes=_indexes(np.array([s for s, _ in chosen])[finite], dt),
                      columns=rr.Points2D.columns(positions=pixels[finite]))
 
@@ -924,8 +931,11 @@ def blueprint(
     names: Sequence[str] | None = None,
     follow_radius: float = 25.0,
     articulated: Iterable[int] | None = None,
+    context_shape: tuple[int, int] = (5, 5),
+    layout: str = "default",
 ) -> rrb.Blueprint:
-    """The default layout.
+    """The default layout (`layout` "default"), or one part of it: "follow" (the follow view beside the
+    event log) or "signals" (the followed HAV's plots and context maps).
 
     Top: tabs with the scene, all simulators overlaid (first), then one tab per simulator, opening on
     `bounds` ((x0, x1), (y0, y1)) [m]; beside them the "follow" view: every simulator overlaid in a square
@@ -936,10 +946,13 @@ def blueprint(
     (default: all) and, at the right, the event log. Time panel on `sim_time`, the other panels collapsed.
 
     havs: the HAV indices (or their count); names: their scenario names (tab titles); articulated: the HAVs
-    that have joints (default all).
+    that have joints (default all); context_shape: (n_v, n_φ) of the context maps (their views' bounds).
     """
     havs = list(range(havs)) if isinstance(havs, int) else [int(i) for i in havs]
     articulated = set(havs if articulated is None else articulated)
+    n_v, n_phi = context_shape
+    context_bounds = rrb.VisualBounds2D(x_range=(-2.0 * CONTEXT_CELL, (n_phi + 0.6) * CONTEXT_CELL),
+                                        y_range=(-0.6 * CONTEXT_CELL, (n_v + 1.0) * CONTEXT_CELL))
     context_sims = list(sims if context_sims is None else context_sims)
     trail = rrb.VisibleTimeRanges(
         timeline="step", start=rrb.TimeRangeBoundary.infinite(), end=rrb.TimeRangeBoundary.cursor_relative()
@@ -980,22 +993,35 @@ def blueprint(
             plots.append(rrb.TimeSeriesView(
                 name=f"{hav_label(i, names)} {_measure_title(measure)}", origin=f"divergence/v{i}",
                 contents=[f"+ divergence/v{i}/{measure}/**", f"+ divergence/v{i}/split/**", *markers]))
-        maps = [rrb.Spatial2DView(name=f"context map {sim}", origin=context_path(sim, i)) for sim in context_sims]
+        maps = [rrb.Spatial2DView(name=f"context map {sim} (green: interest C_F, red: blocked, ○ executed)",
+                                  origin=context_path(sim, i), visual_bounds=context_bounds) for sim in context_sims]
         rows = [rrb.Grid(*plots, grid_columns=2 if len(plots) > 3 else len(plots))]
         if maps:
             rows.append(rrb.Horizontal(*maps))
         tabs.append(rrb.Vertical(*rows, row_shares=[3, 2] if maps else None, name=hav_label(i, names)))
-    bottom: list = []
-    if tabs:
-        bottom.append(rrb.Tabs(*tabs, active_tab=havs.index(follow) if follow in havs else 0))
-    bottom.append(rrb.TextLogView(name="events", origin="events"))
+    if layout not in LAYOUTS:
+        raise ValueError(f"blueprint layout must be one of {LAYOUTS}; got {layout!r}")
+    events = rrb.TextLogView(name="events", origin="events")
+    chosen = havs.index(follow) if follow in havs else 0
+    if layout == "follow" and len(top) > 1:
+        root = rrb.Horizontal(top[-1], events, column_shares=[3, 1])
+    elif layout == "signals" and tabs:
+        root = tabs[chosen]
+    else:
+        bottom: list = [rrb.Tabs(*tabs, active_tab=chosen)] if tabs else []
+        bottom.append(events)
+        root = rrb.Vertical(rrb.Horizontal(*top, column_shares=[3, 2] if len(top) > 1 else None),
+                            rrb.Horizontal(*bottom, column_shares=[3, 1]), row_shares=[1, 1])
     return rrb.Blueprint(
-        rrb.Vertical(rrb.Horizontal(*top, column_shares=[3, 2] if len(top) > 1 else None),
-                     rrb.Horizontal(*bottom, column_shares=[4, 1]), row_shares=[1, 1]),
+        root,
         rrb.BlueprintPanel(state="collapsed"),
         rrb.SelectionPanel(state="collapsed"),
         rrb.TimePanel(state="collapsed", timeline="sim_time"),
     )
+
+
+LAYOUTS = ("default", "follow", "signals")
+"""The layouts `blueprint` builds."""
 
 
 def _measure_title(measure: str) -> str:
@@ -1087,22 +1113,9 @@ def write_recording(
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     columns = divergence_columns(divergence) if divergence is not None and len(divergence) > 0 else []
-    measures = list(dict.fromkeys(divergence_measure(c)[0] for c in columns))
-    n_havs = max(len(run["lengths"]) for run in runs)
     names = runs[0].get("names")
-    mapped = {str(run["sim"]) for run in runs if _map_list(run.get("maps"))}
     box = _scene_box(runs)
-    bp = blueprint(
-        sims=[str(run["sim"]) for run in runs],
-        havs=n_havs,
-        follow=follow if follow is not None and 0 <= follow < n_havs else None,
-        measures=measures,
-        bounds=box,
-        context_sims=[str(run["sim"]) for run in runs if str(run["sim"]) in mapped],
-        names=names,
-        articulated=[i for i in range(n_havs) if any(i < len(r["lengths"]) and len(r["lengths"][i]) > 1
-                                                     for r in runs)],
-    )
+    bp = recording_blueprint(runs, divergence, follow)
     rec = rr.RecordingStream(app_id, recording_id=recording_id(app_id, runs))
     sinks, web_url = _sinks(path, viewer)
     rec.set_sinks(*sinks, default_blueprint=bp)  # stream to the file (and a viewer) from here on
@@ -1124,6 +1137,14 @@ def write_recording(
     return path
 
 
+def _context_shape(runs: Sequence[Mapping[str, Any]]) -> tuple[int, int]:
+    for run in runs:
+        for maps in _map_list(run.get("maps")):
+            shape = np.shape(maps["filtered"])
+            return int(shape[-2]), int(shape[-1])
+    return 5, 5
+
+
 def _wait_until_interrupted() -> None:
     import time
 
@@ -1132,6 +1153,28 @@ def _wait_until_interrupted() -> None:
             time.sleep(1.0)
     except KeyboardInterrupt:
         pass
+
+
+def recording_blueprint(runs: Sequence[Mapping[str, Any]], divergence=None, follow: int | None = 0,
+                        layout: str = "default") -> rrb.Blueprint:
+    """`blueprint(...)` for these runs (`write_recording`'s arguments): their simulators, HAVs, names,
+    divergence measures, scene bounds and context maps."""
+    columns = divergence_columns(divergence) if divergence is not None and len(divergence) > 0 else []
+    n_havs = max(len(run["lengths"]) for run in runs)
+    mapped = {str(run["sim"]) for run in runs if _map_list(run.get("maps"))}
+    return blueprint(
+        sims=[str(run["sim"]) for run in runs],
+        havs=n_havs,
+        follow=follow if follow is not None and 0 <= follow < n_havs else None,
+        measures=list(dict.fromkeys(divergence_measure(c)[0] for c in columns)),
+        bounds=_scene_box(runs),
+        context_sims=[str(run["sim"]) for run in runs if str(run["sim"]) in mapped],
+        names=runs[0].get("names"),
+        articulated=[i for i in range(n_havs) if any(i < len(r["lengths"]) and len(r["lengths"][i]) > 1
+                                                     for r in runs)],
+        context_shape=_context_shape(runs),
+        layout=layout,
+    )
 
 
 def twin_run(scenario, result, sim: str = "twin", limit: float | None = None, error: str | None = None) -> dict:
@@ -1160,12 +1203,17 @@ def write_twin_recording(path: str | Path, scenario, result, app_id: str = "prev
                            viewer=viewer)
 
 
+def comparison_runs(comparison, limit: float | None = None) -> list[dict[str, Any]]:
+    """`log_run` arguments of every run of a pj_mujoco.compare.Comparison (a stopped run's error with it)."""
+    errors = getattr(comparison, "errors", {}) or {}
+    return [twin_run(comparison.scenario, result, sim, limit=limit, error=errors.get(sim))
+            for sim, result in comparison.runs.items()]
+
+
 def write_comparison_recording(path: str | Path, comparison, app_id: str = "prevent-jack", follow: int | None = 0,
                                limit: float | None = None, viewer: Viewer | None = None) -> Path:
     """Every run of a pj_mujoco.compare.Comparison (`runs`: simulator name -> RunResult of `scenario`), its
     `divergence` time series and first differing decisions in one recording, the simulators overlaid."""
-    errors = getattr(comparison, "errors", {}) or {}
-    runs = [twin_run(comparison.scenario, result, sim, limit=limit, error=errors.get(sim))
-            for sim, result in comparison.runs.items()]
-    return write_recording(path, runs, divergence=getattr(comparison, "divergence", None), follow=follow,
-                           app_id=app_id, per_pair=getattr(comparison, "per_pair", None), viewer=viewer)
+    return write_recording(path, comparison_runs(comparison, limit), divergence=getattr(comparison, "divergence", None),
+                           follow=follow, app_id=app_id, per_pair=getattr(comparison, "per_pair", None),
+                           viewer=viewer)

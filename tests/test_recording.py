@@ -302,7 +302,17 @@ def test_the_blueprint_overlays_the_simulators_follows_a_hav_and_groups_the_plot
         assert titles == [f"v{i} {name} speed v [m/s]", f"v{i} {name} steering φ [deg]",
                           f"v{i} {name} articulation δ_j [deg]", f"v{i} {name} position error [m]",
                           f"v{i} {name} heading error [deg]"]
-    assert names.count("context map physics") == 3 and names[-1] == "events"
+    assert sum(n.startswith("context map physics") for n in names) == 3 and names[-1] == "events"
+
+
+def test_the_blueprint_has_a_follow_and_a_signals_layout_for_the_figures():
+    follow = list(views_of(rl.blueprint(sims=("twin", "physics"), havs=2, follow=1, layout="follow").root_container))
+    assert [str(v.name) for v in follow] == ["follow v1 (physics)", "events"]
+    signals = list(views_of(rl.blueprint(sims=("twin", "physics"), havs=2, follow=1, layout="signals").root_container))
+    assert str(signals[0].name) == "v1 speed v [m/s]"
+    assert all(str(v.name).startswith(("v1 ", "context")) for v in signals)
+    with pytest.raises(ValueError, match="layout"):
+        rl.blueprint(layout="zoomed")
 
 
 def test_the_blueprint_shows_context_maps_only_where_they_were_recorded():

@@ -1,7 +1,8 @@
 """Open a recording in Rerun's real web viewer, screenshot it in headless Chromium, check the views are not empty.
 
     python tools/viewer_check.py out/three-havs/recording.rrd --out docs/figures/viewer_default.png
-    python tools/viewer_check.py REC.rrd --out shot.png --region 0,0.05,0.5,0.6 --region 0.5,0.05,1,0.6
+    python tools/viewer_check.py REC.rrd --out shot.png --region 0,0.05,0.5,0.6 --colour 66,133,244
+    python tools/viewer_check.py REC.rrd --out collision.png --when step@374 --blueprint zoom.rbl
 
 What it does:
 1. `rerun --serve-web REC.rrd` on loopback (127.0.0.1, free ports): the viewer's gRPC server holds the
@@ -11,10 +12,16 @@ What it does:
    protocol on a pipe (`--remote-debugging-pipe`: JSON messages ending in NUL on fds 3 and 4), so no
    browser-automation package is needed; a `--screenshot` flag alone fires before the wasm has loaded
    (the blank screenshots of an earlier attempt).
-3. It waits in real time and takes screenshots until two in a row are nearly the same (the viewer has
-   loaded and laid out the recording), then saves the last.
+3. It waits in real time and takes screenshots until two in a row are nearly the same and the checks
+   below pass (the viewer has loaded and laid out the recording; the welcome screen it shows while it
+   connects is steady too), or the time is up, then saves the last.
 4. Each `--region` (fractions x0,y0,x1,y1 of the window) must not be empty: the standard deviation of its
-   grey levels must exceed `--min-std` (an empty Rerun view is one flat background colour, std < 1).
+   grey levels must exceed `--min-std` (an empty Rerun view is one flat background colour, std < 1), and
+   with `--colour`s at least `--min-pixels` of its pixels must be within 40 (RGB distance) of one of them:
+   the simulators' colours show that the data is drawn, not only a plot's grid or a view's frame.
+
+`--when TIMELINE@VALUE` puts the time cursor there (the viewer's `#when=` URL fragment, e.g. step@374);
+`--blueprint FILE.rbl` loads a blueprint beside the recording (e.g. one zoomed on a collision).
 
 Exit status 0 when every region passes, 1 otherwise (one line per region either way), 2 when Chromium or
 the rerun CLI is missing. tests/test_viewer.py runs it; docs/figures/viewer_*.png are its screenshots.
@@ -34,6 +41,7 @@ import sys
 import time
 from contextlib import ExitStack, contextmanager
 from pathlib import Path
+from urllib.parse import quote
 
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome", "chrome")
 """Executables tried in order for Chromium."""
@@ -73,17 +81,19 @@ def wait_for_port(port: int, timeout: float) -> None:
 
 
 @contextmanager
-def serve_recording(rrd: Path, timeout: float = 30.0):
-    """`rerun --serve-web` of one .rrd on loopback; yields the viewer URL (webgl renderer)."""
+def serve_recording(rrd: Path, timeout: float = 30.0, when: str | None = None, blueprint: Path | None = None):
+    """`rerun --serve-web` of one .rrd (and a blueprint .rbl) on loopback; yields the viewer URL (webgl
+    renderer), with the time cursor at `when` ("timeline@value") if given."""
     rerun = find_rerun()
     grpc, web = free_port(), free_port()
     command = [rerun, "--serve-web", "--bind", "127.0.0.1", "--port", str(grpc), "--web-viewer-port", str(web),
-               str(rrd)]
+               str(rrd), *([str(blueprint)] if blueprint else [])]
     server = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         wait_for_port(grpc, timeout)
         wait_for_port(web, timeout)
-        yield f"http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy&renderer=webgl"
+        data = f"rerun+http://127.0.0.1:{grpc}/proxy" + (f"#when={when}" if when else "")
+        yield f"http://127.0.0.1:{web}/?url={quote(data, safe='')}&renderer=webgl"
     finally:
         server.terminate()
         try:
@@ -154,7 +164,7 @@ class DevTools:
         self.call("Page.navigate", url=url)
 
     def screenshot(self) -> bytes:
-        return base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
+        return base64.b64decode(self.call("Page.captureScreenshot", timeout=300.0, format="png")["data"])
 
     def close(self) -> None:
         try:
@@ -169,47 +179,69 @@ class DevTools:
         os.close(self._read_fd)
 
 
-def grey(png: bytes):
-    """(H, W) float grey levels of a PNG."""
+def rgb(png: bytes):
+    """(H, W, 3) float RGB of a PNG."""
     import numpy as np
     from PIL import Image
 
-    return np.asarray(Image.open(io.BytesIO(png)).convert("L"), dtype=float)
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+
+
+def grey(png: bytes):
+    """(H, W) float grey levels of a PNG."""
+    return rgb(png).mean(axis=-1)
+
+
+def crop(image, region: tuple[float, float, float, float]):
+    """The part of an (H, W, ...) image in region (x0, y0, x1, y1), fractions of the image."""
+    h, w = image.shape[:2]
+    x0, y0, x1, y1 = region
+    return image[int(y0 * h):max(int(y1 * h), int(y0 * h) + 1), int(x0 * w):max(int(x1 * w), int(x0 * w) + 1)]
 
 
 def region_std(image, region: tuple[float, float, float, float]) -> float:
-    """Standard deviation of the grey levels in region (x0, y0, x1, y1), fractions of the image."""
-    h, w = image.shape
-    x0, y0, x1, y1 = region
-    crop = image[int(y0 * h):max(int(y1 * h), int(y0 * h) + 1), int(x0 * w):max(int(x1 * w), int(x0 * w) + 1)]
-    return float(crop.std())
+    """Standard deviation of the grey levels in a region of an (H, W, 3) image."""
+    return float(crop(image, region).mean(axis=-1).std())
 
 
-def settled_screenshot(tools: DevTools, min_wait: float, timeout: float, interval: float = 3.0) -> bytes:
-    """Screenshots every `interval` s after `min_wait` s, until two in a row differ in < 0.5 % of the
-    pixels (the viewer has loaded the wasm, the recording and laid it out) or `timeout` s have passed."""
+def coloured_pixels(image, region, colours, tolerance: float = 40.0) -> int:
+    """Pixels of the region within `tolerance` (Euclidean RGB distance) of any of `colours`."""
+    import numpy as np
+
+    part = crop(image, region)[..., None, :]
+    distance = np.linalg.norm(part - np.asarray(colours, dtype=float)[None, None], axis=-1)
+    return int((distance.min(axis=-1) <= tolerance).sum())
+
+
+def settled_screenshot(tools: DevTools, min_wait: float, timeout: float, interval: float = 5.0,
+                       ready=None) -> bytes:
+    """Screenshots every `interval` s after `min_wait` s until two in a row differ in < 0.5 % of the pixels
+    and `ready(png)` holds for the last (the viewer has loaded the wasm and the recording and laid it out:
+    the welcome screen it shows while it connects is steady too, hence `ready`), or `timeout` s have passed."""
     time.sleep(min_wait)
-    started, previous = time.monotonic(), None
+    started = time.monotonic()
     shot = tools.screenshot()
     while time.monotonic() - started < timeout:
         time.sleep(interval)
         previous, shot = shot, tools.screenshot()
         a, b = grey(previous), grey(shot)
-        if a.shape == b.shape and (abs(a - b) > 8).mean() < 0.005 and grey(shot).std() > 5:
+        steady = a.shape == b.shape and (abs(a - b) > 8).mean() < 0.005
+        if steady and (ready is None or ready(shot)):
             break
     return shot
 
 
 def capture(rrd: Path, out: Path, width: int = 1600, height: int = 1000, min_wait: float = 15.0,
-            timeout: float = 120.0) -> bytes:
-    """Serve `rrd`, screenshot the web viewer once it has settled, write the PNG to `out`; returns it."""
+            timeout: float = 240.0, when: str | None = None, blueprint: Path | None = None, ready=None) -> bytes:
+    """Serve `rrd`, screenshot the web viewer once it has settled (and `ready(png)` holds, if given), write
+    the PNG to `out`; returns it."""
     chromium = find_chromium()
     with ExitStack() as stack:
-        url = stack.enter_context(serve_recording(rrd))
+        url = stack.enter_context(serve_recording(rrd, when=when, blueprint=blueprint))
         tools = DevTools(chromium, width, height)
         stack.callback(tools.close)
         tools.open_page(url, width, height)
-        png = settled_screenshot(tools, min_wait, timeout)
+        png = settled_screenshot(tools, min_wait, timeout, ready=ready)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_bytes(png)
     return png
@@ -223,6 +255,29 @@ def parse_region(text: str) -> tuple[float, float, float, float]:
     return values
 
 
+def parse_colour(text: str) -> tuple[int, int, int]:
+    values = tuple(int(v) for v in text.split(","))
+    if len(values) != 3 or not all(0 <= v <= 255 for v in values):
+        raise argparse.ArgumentTypeError(f"--colour must be R,G,B in [0, 255]; got {text!r}")
+    return values
+
+
+def check(png: bytes, regions, colours=(), min_std: float = 4.0, min_pixels: int = 30) -> list[tuple[bool, str]]:
+    """(passed, one line) per region (the whole image if none)."""
+    image = rgb(png)
+    results = []
+    for region in regions or [(0.0, 0.0, 1.0, 1.0)]:
+        std = region_std(image, region)
+        passed, line = std > min_std, f"grey std {std:.1f}"
+        if colours:
+            count = coloured_pixels(image, region, colours)
+            passed &= count >= min_pixels
+            line += f", {count} pixels in the given colours"
+        results.append((passed, f"{'ok   ' if passed else 'EMPTY'} region {','.join(f'{v:g}' for v in region)}: "
+                                f"{line}"))
+    return results
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("rrd", type=Path, help="the recording")
@@ -230,8 +285,15 @@ def main(argv=None) -> int:
     parser.add_argument("--region", type=parse_region, action="append", default=[],
                         help="x0,y0,x1,y1 (fractions of the window) that must not be empty; repeatable")
     parser.add_argument("--min-std", type=float, default=4.0, help="least grey-level std of a region (default 4)")
+    parser.add_argument("--colour", type=parse_colour, action="append", default=[],
+                        help="R,G,B a region must show (any of them, --min-pixels of it); repeatable")
+    parser.add_argument("--min-pixels", type=int, default=30, help="least pixels in the --colours (default 30)")
+    parser.add_argument("--when", help="time cursor, TIMELINE@VALUE (e.g. step@374)")
+    parser.add_argument("--blueprint", type=Path, help="a blueprint .rbl to load beside the recording")
     parser.add_argument("--size", default="1600x1000", help="window size WxH (default 1600x1000)")
     parser.add_argument("--wait", type=float, default=15.0, help="seconds before the first screenshot (default 15)")
+    parser.add_argument("--timeout", type=float, default=240.0,
+                        help="seconds to wait at most for the views to be drawn (default 240)")
     args = parser.parse_args(argv)
     if find_chromium() is None or find_rerun() is None:
         print("viewer check needs chromium (apt-get install -y chromium) and the rerun CLI (rerun-sdk)")
@@ -239,15 +301,17 @@ def main(argv=None) -> int:
     if not args.rrd.is_file():
         parser.error(f"rrd {str(args.rrd)!r} is not a file")
     width, height = (int(v) for v in args.size.lower().split("x"))
-    image = grey(capture(args.rrd, args.out, width, height, min_wait=args.wait))
-    ok = True
-    for region in args.region or [(0.0, 0.0, 1.0, 1.0)]:
-        std = region_std(image, region)
-        passed = std > args.min_std
-        ok &= passed
-        print(f"{'ok  ' if passed else 'EMPTY'} region {','.join(f'{v:g}' for v in region)}: grey std {std:.1f}")
+
+    def ready(png: bytes) -> bool:
+        return all(passed for passed, _ in check(png, args.region, args.colour, args.min_std, args.min_pixels))
+
+    png = capture(args.rrd, args.out, width, height, min_wait=args.wait, timeout=args.timeout, when=args.when,
+                  blueprint=args.blueprint, ready=ready)
+    results = check(png, args.region, args.colour, args.min_std, args.min_pixels)
+    for _, line in results:
+        print(line)
     print(f"screenshot: {args.out}")
-    return 0 if ok else 1
+    return 0 if all(passed for passed, _ in results) else 1
 
 
 if __name__ == "__main__":
