@@ -2,7 +2,7 @@
 
     python tools/viewer_check.py out/three-havs/recording.rrd --out docs/figures/viewer_default.png
     python tools/viewer_check.py REC.rrd --out shot.png --region 0,0.05,0.5,0.6 --colour 66,133,244
-    python tools/viewer_check.py REC.rrd --out collision.png --when step@374 --blueprint zoom.rbl
+    python tools/viewer_check.py REC.rrd --out follow.png --blueprint follow.rbl
 
 What it does:
 1. `rerun --serve-web REC.rrd` on loopback (127.0.0.1, free ports): the viewer's gRPC server holds the
@@ -20,8 +20,9 @@ What it does:
    with `--colour`s at least `--min-pixels` of its pixels must be within 40 (RGB distance) of one of them:
    the simulators' colours show that the data is drawn, not only a plot's grid or a view's frame.
 
-`--when TIMELINE@VALUE` puts the time cursor there (the viewer's `#when=` URL fragment, e.g. step@374);
-`--blueprint FILE.rbl` loads a blueprint beside the recording (e.g. one zoomed on a collision).
+`--blueprint FILE.rbl` loads a blueprint beside the recording (e.g. one zoomed on a collision). The time
+cursor stands at the end of the recording (a `#when=step@N` fragment on the data URL was tried and ignored
+by the 0.41 web viewer).
 
 Exit status 0 when every region passes, 1 otherwise (one line per region either way), 2 when Chromium or
 the rerun CLI is missing. tests/test_viewer.py runs it; docs/figures/viewer_*.png are its screenshots.
@@ -81,9 +82,9 @@ def wait_for_port(port: int, timeout: float) -> None:
 
 
 @contextmanager
-def serve_recording(rrd: Path, timeout: float = 30.0, when: str | None = None, blueprint: Path | None = None):
+def serve_recording(rrd: Path, timeout: float = 30.0, blueprint: Path | None = None):
     """`rerun --serve-web` of one .rrd (and a blueprint .rbl) on loopback; yields the viewer URL (webgl
-    renderer), with the time cursor at `when` ("timeline@value") if given."""
+    renderer)."""
     rerun = find_rerun()
     grpc, web = free_port(), free_port()
     command = [rerun, "--serve-web", "--bind", "127.0.0.1", "--port", str(grpc), "--web-viewer-port", str(web),
@@ -92,7 +93,7 @@ def serve_recording(rrd: Path, timeout: float = 30.0, when: str | None = None, b
     try:
         wait_for_port(grpc, timeout)
         wait_for_port(web, timeout)
-        data = f"rerun+http://127.0.0.1:{grpc}/proxy" + (f"#when={when}" if when else "")
+        data = f"rerun+http://127.0.0.1:{grpc}/proxy"
         yield f"http://127.0.0.1:{web}/?url={quote(data, safe='')}&renderer=webgl"
     finally:
         server.terminate()
@@ -214,30 +215,31 @@ def coloured_pixels(image, region, colours, tolerance: float = 40.0) -> int:
 
 
 def settled_screenshot(tools: DevTools, min_wait: float, timeout: float, interval: float = 5.0,
-                       ready=None) -> bytes:
-    """Screenshots every `interval` s after `min_wait` s until two in a row differ in < 0.5 % of the pixels
-    and `ready(png)` holds for the last (the viewer has loaded the wasm and the recording and laid it out:
-    the welcome screen it shows while it connects is steady too, hence `ready`), or `timeout` s have passed."""
+                       ready=None, steady_shots: int = 3) -> bytes:
+    """Screenshots every `interval` s after `min_wait` s until `steady_shots` in a row differ in < 0.5 % of
+    the pixels and `ready(png)` holds for the last (the viewer has loaded the wasm and the recording and laid
+    it out: the welcome screen it shows while it connects is steady too, hence `ready`; a large recording
+    streams in for a while, hence several steady shots), or `timeout` s have passed."""
     time.sleep(min_wait)
     started = time.monotonic()
-    shot = tools.screenshot()
+    shot, steady = tools.screenshot(), 0
     while time.monotonic() - started < timeout:
         time.sleep(interval)
         previous, shot = shot, tools.screenshot()
         a, b = grey(previous), grey(shot)
-        steady = a.shape == b.shape and (abs(a - b) > 8).mean() < 0.005
-        if steady and (ready is None or ready(shot)):
+        steady = steady + 1 if a.shape == b.shape and (abs(a - b) > 8).mean() < 0.005 else 0
+        if steady >= steady_shots - 1 and (ready is None or ready(shot)):
             break
     return shot
 
 
 def capture(rrd: Path, out: Path, width: int = 1600, height: int = 1000, min_wait: float = 15.0,
-            timeout: float = 240.0, when: str | None = None, blueprint: Path | None = None, ready=None) -> bytes:
+            timeout: float = 240.0, blueprint: Path | None = None, ready=None) -> bytes:
     """Serve `rrd`, screenshot the web viewer once it has settled (and `ready(png)` holds, if given), write
     the PNG to `out`; returns it."""
     chromium = find_chromium()
     with ExitStack() as stack:
-        url = stack.enter_context(serve_recording(rrd, when=when, blueprint=blueprint))
+        url = stack.enter_context(serve_recording(rrd, blueprint=blueprint))
         tools = DevTools(chromium, width, height)
         stack.callback(tools.close)
         tools.open_page(url, width, height)
@@ -288,7 +290,6 @@ def main(argv=None) -> int:
     parser.add_argument("--colour", type=parse_colour, action="append", default=[],
                         help="R,G,B a region must show (any of them, --min-pixels of it); repeatable")
     parser.add_argument("--min-pixels", type=int, default=30, help="least pixels in the --colours (default 30)")
-    parser.add_argument("--when", help="time cursor, TIMELINE@VALUE (e.g. step@374)")
     parser.add_argument("--blueprint", type=Path, help="a blueprint .rbl to load beside the recording")
     parser.add_argument("--size", default="1600x1000", help="window size WxH (default 1600x1000)")
     parser.add_argument("--wait", type=float, default=15.0, help="seconds before the first screenshot (default 15)")
@@ -305,7 +306,7 @@ def main(argv=None) -> int:
     def ready(png: bytes) -> bool:
         return all(passed for passed, _ in check(png, args.region, args.colour, args.min_std, args.min_pixels))
 
-    png = capture(args.rrd, args.out, width, height, min_wait=args.wait, timeout=args.timeout, when=args.when,
+    png = capture(args.rrd, args.out, width, height, min_wait=args.wait, timeout=args.timeout,
                   blueprint=args.blueprint, ready=ready)
     results = check(png, args.region, args.colour, args.min_std, args.min_pixels)
     for _, line in results:

@@ -4,7 +4,8 @@
 
 Runs the comparison of `make demo` (three-havs, baggage-tractor controller, all three simulators), writes
 its recording following the HAV of the first physics collision, and screenshots it with
-tools/viewer_check.py at two control steps after that collision:
+tools/viewer_check.py at the end of the recording (the physics run of three-havs ends in a deadlock with
+that HAV's footprint still overlapping another's):
 
     viewer_default.png    the default layout
     viewer_collision.png  the follow view alone (blueprint "follow"): footprints red while they overlap
@@ -55,7 +56,7 @@ def make_figures(comparison, out: Path, folder: Path, tools=None) -> dict[str, l
     from pj_core.params import load_preset
 
     tools = tools or _viewer_check()
-    step, hav = first_collision(comparison)
+    _, hav = first_collision(comparison)
     limit = load_preset("baggage-tractor").jackknife.limit
     rrd = rl.write_comparison_recording(folder / "recording.rrd", comparison, follow=hav, limit=limit)
     runs = rl.comparison_runs(comparison, limit)
@@ -71,8 +72,8 @@ def make_figures(comparison, out: Path, folder: Path, tools=None) -> dict[str, l
         def ready(png, regions=regions):
             return all(passed for passed, _ in tools.check(png, regions, colours))
 
-        png = tools.capture(rrd, out / name, 1600, 1000, min_wait=15.0, timeout=600.0, when=f"step@{step + 2}",
-                            blueprint=blueprint, ready=ready)
+        png = tools.capture(rrd, out / name, 1600, 1000, min_wait=60.0, timeout=900.0, blueprint=blueprint,
+                            ready=ready)
         report[name] = [line for _, line in tools.check(png, regions, colours)]
     return report
 
