@@ -18,8 +18,8 @@ the steer axle follows a 12.5 m-radius circle through 90° (the SAE J695 / Austr
     rear_swing      how far a body's outer rear corner swings outward (to the right of the entry lane) beyond its
                     place on the entry straight (y = −width/2), the largest over the bodies [m] ("tail swing";
                     the tractor's 0.55 m rear overhang swings most, a cart's 0.3 m little)
-    steady_state    the closed form of the on-axle chain on an endless arc: R_0 = sqrt(R² − l0²), R_j =
-                    sqrt(R_{j−1}² − l_j²); steady-state off-tracking R − R_N [m]
+    steady_state    the closed form of the chain on an endless arc: R_0 = sqrt(R² − l0²), R_j =
+                    sqrt(R_{j−1}² + a_{j−1}² − l_j²) (a: hitch offsets, 0 on-axle); off-tracking R − R_N [m]
 
 `swept_path_table` gives them per vehicle preset for the kinematic model (`pj_core.kinematics`, instant steering)
 and for MuJoCo (the preset's actuators through the scene's command shaper), with the same controller and the
@@ -36,7 +36,7 @@ import numpy as np
 from pj_core import kinematics
 from pj_core.checks import require, require_positive
 from pj_core.vehicle import wrap_angle
-from pj_mujoco.vehicle_spec import VehicleSpec, kinematic_lengths, preset
+from pj_mujoco.vehicle_spec import VehicleSpec, hitch_offsets, kinematic_lengths, preset
 
 
 @dataclass(frozen=True)
@@ -121,8 +121,13 @@ def _exit_length(spec: VehicleSpec) -> float:
     return _train_length(spec) + 5.0
 
 
+PATH_MARGIN = 5.0
+"""Reference path behind the start, beyond the train's kinematic length [m]: room for off-axle hitches (at most
+1 m each, `pj_studies.validation.VALIDITY_PARAMETERS`) that make the physical train longer."""
+
+
 def _path(spec: VehicleSpec, params: TurnParams):
-    return reference_path(params, _exit_length(spec), behind=_train_length(spec))
+    return reference_path(params, _exit_length(spec), behind=_train_length(spec) + PATH_MARGIN)
 
 
 def _done(front_axle: np.ndarray, path_end: np.ndarray) -> bool:
@@ -242,10 +247,15 @@ def _polar(points: np.ndarray, params: TurnParams) -> tuple[np.ndarray, np.ndarr
 
 
 def steady_state_offtracking(spec: VehicleSpec, radius: float) -> float:
-    """R − R_N of the on-axle chain on an endless arc whose front axle runs on `radius` [m] (module docstring)."""
-    r_squared = radius**2
-    for length in kinematic_lengths(spec):
-        r_squared -= length**2
+    """R − R_N of the chain on an endless arc whose front axle runs on `radius` [m] (module docstring).
+
+    R_0 = sqrt(R² − l0²); each hitch a_j behind its axle runs on sqrt(R_j² + a_j²) and the next axle l_{j+1}
+    inside that: R_{j+1} = sqrt(R_j² + a_j² − l_{j+1}²) (`vehicle_spec.hitch_offsets`; on-axle: a_j = 0).
+    """
+    lengths, offsets = kinematic_lengths(spec), hitch_offsets(spec)
+    r_squared = radius**2 - lengths[0] ** 2
+    for j, length in enumerate(lengths[1:]):
+        r_squared += offsets[j] ** 2 - length**2
         if r_squared <= 0:
             raise ValueError(f"no steady state on a {radius} m arc: the train is longer than the turn allows")
     return radius - math.sqrt(r_squared)
@@ -283,16 +293,21 @@ def turn_measures(spec: VehicleSpec, trace: TurnTrace, params: TurnParams = Turn
 
 
 def swept_path_table(presets=("baggage-1cart", "baggage-2cart", "baggage-3cart", "baggage-4cart"),
-                     params: TurnParams = TurnParams(), timestep: float | None = None):
+                     params: TurnParams = TurnParams(), timestep: float | None = None, physical=None):
     """One row per vehicle preset: the measures of the kinematic model and of MuJoCo, their differences, and the
-    steady-state off-tracking of the on-axle chain (a pandas DataFrame)."""
+    steady-state off-tracking of the on-axle chain (a pandas DataFrame).
+
+    physical: VehicleSpec -> VehicleSpec, the MuJoCo vehicle made from the preset (default: the preset itself);
+    the kinematic model and the measures' geometry keep the preset (a real vehicle that differs from the nominal).
+    """
     import pandas as pd
 
     rows = []
     for name in presets:
         spec = preset(name)
         kinematic = turn_measures(spec, kinematic_turn(spec, params), params)
-        physics = turn_measures(spec, physics_turn(spec, params, timestep), params)
+        real = spec if physical is None else physical(spec)
+        physics = turn_measures(spec, physics_turn(real, params, timestep), params)
         row = {"preset": name, "carts": spec.n_carts,
                "steady_state_off_tracking": steady_state_offtracking(spec, params.radius)}
         for key in kinematic:

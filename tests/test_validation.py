@@ -260,3 +260,18 @@ def test_a_validity_study_over_the_wheel_shape_runs_the_cylinder_wheels_and_maps
     text = capsys.readouterr().out
     assert "Validity map over wheel_shape (wheel collision shape)" in text and "wheel_shape, baggage-tractor:" in text
     assert (out / "report" / "validity.png").stat().st_size > 0
+
+
+def test_an_off_axle_hitch_makes_the_physical_train_cut_less_inside_as_its_closed_form_says():
+    import math
+
+    from pj_mujoco.swept_path import TurnParams, physics_turn, steady_state_offtracking, turn_measures
+
+    nominal = preset("baggage-2cart")
+    offset = nominal.with_hitch_offset(0.5)
+    params = TurnParams(angle=math.radians(240.0))
+    measured = turn_measures(nominal, physics_turn(offset, params), params)["off_tracking"]
+    on_axle, off_axle = steady_state_offtracking(nominal, 12.5), steady_state_offtracking(offset, 12.5)
+    assert off_axle < on_axle - 0.02  # each hitch 0.5 m behind its axle swings outward: R_h² = R² + a²
+    # physics on the off-axle closed form to 1 cm (creep and the 10 cm chords of the measure: a few mm each)
+    assert measured == pytest.approx(off_axle, abs=0.01)

@@ -31,6 +31,10 @@ def register(subparsers) -> None:
     parser.add_argument("--speed", type=float, default=default(TurnParams, "speed"),
                         help="speed [m/s] (default %(default)s)")
     parser.add_argument("--timestep", type=float, default=None, help="MuJoCo timestep [s] (default: PhysicsParams')")
+    parser.add_argument("--parameter", default=None, metavar="NAME",
+                        help="a vehicle parameter of the validity map (friction, hitch_offset, payload, wheel_shape): "
+                             "the MuJoCo vehicle takes each of --values, the kinematic model keeps the preset")
+    parser.add_argument("--values", default=None, help="its values, comma-separated (default: the map's)")
     parser.add_argument("--out", default=None, metavar="FILE.csv", help="also write the table as CSV")
     parser.set_defaults(run=run_command)
 
@@ -48,7 +52,10 @@ def run_command(args) -> int:
     if args.timestep is not None:
         PhysicsParams(timestep=args.timestep)
     check_output_file(args.out, "--out")
-    table = swept_path_table(presets, params, args.timestep)
+    if args.parameter is None:
+        table = swept_path_table(presets, params, args.timestep)
+    else:
+        table = _over_parameter(presets, params, args)
     print(format_table(table))
     if args.out:
         table.to_csv(args.out, index=False)
@@ -56,9 +63,33 @@ def run_command(args) -> int:
     return 0
 
 
+def _over_parameter(presets, params, args):
+    """The table once per value of a vehicle parameter (validity map), checked before any run."""
+    import pandas as pd
+
+    from pj_mujoco.swept_path import swept_path_table
+    from pj_studies.studies import parse_list
+    from pj_studies.validation import VALIDITY_PARAMETERS, check_validity_value, vehicle_variant
+
+    spec = VALIDITY_PARAMETERS.get(args.parameter)
+    if spec is None or spec.where != "vehicle":
+        vehicle = [name for name, p in VALIDITY_PARAMETERS.items() if p.where == "vehicle"]
+        raise ValueError(f"--parameter {args.parameter!r}: the swept path varies a vehicle parameter, one of "
+                         f"{', '.join(vehicle)}")
+    values = spec.values if args.values is None else \
+        tuple(spec.parse(v) for v in parse_list(args.values, str, "--values"))
+    values = [check_validity_value(args.parameter, v) for v in values]
+    tables = []
+    for value in values:
+        table = swept_path_table(presets, params, args.timestep,
+                                 physical=lambda s, v=value: vehicle_variant(s, args.parameter, v))
+        tables.append(table.assign(parameter=args.parameter, value=spec.label(value)))
+    return pd.concat(tables, ignore_index=True)
+
+
 def format_table(table) -> str:
     """One line per preset: steady-state off-tracking, then per measure kinematic / physics / difference [m]."""
-    shown = table[["preset", "steady_state_off_tracking"]].copy()
+    shown = table[[c for c in ("preset", "parameter", "value", "steady_state_off_tracking") if c in table]].copy()
     for measure in MEASURES:
         shown[measure] = [f"{k:.3f} / {p:.3f} / {d:+.3f}" for k, p, d in
                           zip(table[f"kinematic_{measure}"], table[f"physics_{measure}"],
