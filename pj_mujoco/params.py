@@ -25,6 +25,10 @@ class PhysicsParams:
     acceleration    [m/s²]   longitudinal acceleration limit; None keeps the vehicle preset's, inf = none
     deceleration    [m/s²]   the speed ramp's downward limit (braking); None keeps the preset's, inf = none
     steering_rate   [rad/s]  steering-rate limit; None keeps the preset's, inf = none
+    split_vehicles  -        one MjModel per vehicle, stepped by `mujoco.batch` (`pj_mujoco.split`) instead of
+                             one model of the whole fleet; open loop within 1 mm of it, not bit-identical, so
+                             off by default (the paper's comparison and the goldens run the fleet model)
+    threads         -        the split model's threads (C threads, GIL released); needs split_vehicles
     """
 
     timestep: float = 0.01
@@ -32,6 +36,8 @@ class PhysicsParams:
     acceleration: float | None = None
     deceleration: float | None = None
     steering_rate: float | None = None
+    split_vehicles: bool = False
+    threads: int = 1
 
     def __post_init__(self) -> None:
         require_positive("PhysicsParams", timestep=self.timestep, sample_rate=self.sample_rate)
@@ -39,6 +45,12 @@ class PhysicsParams:
         for name in ("acceleration", "deceleration", "steering_rate"):
             value = getattr(self, name)
             require(value is None or value > 0, "PhysicsParams", name, value, "> 0 (inf = no limit) or None")
+        require(isinstance(self.split_vehicles, bool), "PhysicsParams", "split_vehicles", self.split_vehicles,
+                "True or False")
+        require(isinstance(self.threads, int) and not isinstance(self.threads, bool) and self.threads >= 1,
+                "PhysicsParams", "threads", self.threads, "an integer >= 1")
+        require(self.threads == 1 or self.split_vehicles, "PhysicsParams", "threads", self.threads,
+                "1 unless split_vehicles is True (the fleet model steps on one thread)")
 
 
 COMPARISON_RUN = RunParams(max_steps=8000)

@@ -44,6 +44,7 @@ from pj_core.vehicle import wrap_angle
 from pj_mujoco.braking import brake_pedal, saturation_excess
 from pj_mujoco.mjcf import fleet_spec
 from pj_mujoco.params import PhysicsParams
+from pj_mujoco.split import SplitFleet
 from pj_mujoco.state import FleetIndex, fleet_handles
 from pj_mujoco.vehicle_limits import fleet_limits
 from pj_mujoco.vehicle_spec import DEFAULT_PRESET, VehicleSpec, joint_stops, kinematic_lengths, preset
@@ -158,15 +159,25 @@ class PhysicsScene:
             raise ValueError(f"PhysicsParams.timestep {timestep!r} s must divide the control step {dt} s and "
                              f"the sampling period {1 / self.physics.sample_rate} s")
         goals = [hav.goals[0] for hav in scenario.havs]
-        self.spec = fleet_spec(self.specs, [hav.start for hav in scenario.havs], goals, timestep=timestep,
-                               name=scenario.name or "scene")
-        self.model = self.spec.compile()
-        self.data = mujoco.MjData(self.model)
-        self.handles = fleet_handles(self.model)
-        self.index = FleetIndex.of(self.handles)
+        starts = [hav.start for hav in scenario.havs]
         # The brake controller's constants per vehicle; a vehicle without service brakes ignores its pedal.
         self.brake_saturation = np.array([saturation_excess(spec) for spec in self.specs])
         self.brake_span = np.array([spec.brakes.full_pedal_excess if spec.brakes else 1.0 for spec in self.specs])
+        self.split: SplitFleet | None = None
+        if self.physics.split_vehicles:
+            # One model per vehicle (pj_mujoco.split); no fleet model is built.
+            self.split = SplitFleet(self.specs, starts, goals, timestep=timestep, threads=self.physics.threads,
+                                    brake_saturation=self.brake_saturation, brake_span=self.brake_span,
+                                    name=scenario.name or "scene")
+            self.spec = self.model = self.data = self.handles = self.index = None
+            self.segment_slots = self.split.segment_slots
+        else:
+            self.spec = fleet_spec(self.specs, starts, goals, timestep=timestep, name=scenario.name or "scene")
+            self.model = self.spec.compile()
+            self.data = mujoco.MjData(self.model)
+            self.handles = fleet_handles(self.model)
+            self.index = FleetIndex.of(self.handles)
+            self.segment_slots = self.index.segment_slots
         # The physical controller assumes each vehicle's own braking and steering (pj_mujoco.vehicle_limits).
         presets = [hav.preset or DEFAULT_PRESET for hav in scenario.havs]
         self.controller = build_controller(controller, context_of(
@@ -187,14 +198,23 @@ class PhysicsScene:
         mj_step leaves xmat and site_xpos at the kinematics of the step's start, one timestep behind qpos:
         mj_kinematics brings them to now (without it the articulation lags the hinge angles by ~0.3° in a turn).
         """
+        if self.split is not None:
+            self._place(state, self.split.rear_axles(), self.split.yaws())
+            return
         mujoco.mj_kinematics(self.model, self.data)
-        state.rear_axle = self.index.rear_axles(self.data)
-        slots = self.index.segment_slots
+        self._place(state, self.index.rear_axles(self.data), self.index.yaws(self.data))
+
+    def _place(self, state: FleetState, rear_axles: np.ndarray, yaws: np.ndarray) -> None:
+        """Write a reading (rear axles (H, 2), segment yaws (S,)) into `state`, headings unwrapped."""
+        state.rear_axle = rear_axles
+        slots = self.segment_slots
         previous = state.headings[slots]
-        state.headings[slots] = previous + wrap_angle(self.index.yaws(self.data) - previous)
+        state.headings[slots] = previous + wrap_angle(yaws - previous)
 
     def _check(self, step: int) -> str | None:
         """What went wrong in the physics, if anything (NaN state or a MuJoCo warning)."""
+        if self.split is not None:
+            return self.split.problem()
         data = self.data
         if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
             return "NaN or inf in the MuJoCo state (qpos/qvel)"
@@ -213,13 +233,7 @@ class PhysicsScene:
     def steps(self, monitor: RunMonitor, on_step=None):
         """The run as a generator (as `pj_core.twin.Twin.steps`): yields each control step's observation, receives
         the decision, returns the RunResult; raises PhysicsDiverged if the model blows up."""
-        model, data = self.model, self.data
-        mujoco.mj_resetData(model, data)
-        mujoco.mj_forward(model, data)
-        truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
-        self._sense(truth)
-        self._sense(sensed)
-        shaper = self._shaper()
+        truth, sensed, shaper = self._start()
         timestep, physics_steps = self.physics.timestep, 0
         self.timing = {"physics_s": 0.0, "controller_s": 0.0}
         for step in range(self.run_params.max_steps):
@@ -231,14 +245,7 @@ class PhysicsScene:
             monitor.record(step, truth, decision, self.controller)
             before = truth.rear_axle
             started = time.perf_counter()
-            for _ in range(self.substeps):
-                speed, steering = shaper.step(decision.speed, decision.steering, timestep)
-                pedal = brake_pedal(self.index.rim_speeds(data), speed, self.brake_saturation, self.brake_span)
-                self.index.write(data, speed, steering, pedal)
-                mujoco.mj_step(model, data)
-                physics_steps += 1
-                if physics_steps % self.sample_every == 0:
-                    self._sense(sensed)
+            physics_steps = self._control_step(decision.speed, decision.steering, shaper, sensed, physics_steps)
             self.timing["physics_s"] += time.perf_counter() - started
             problem = self._check(step)
             if problem is not None:
@@ -252,3 +259,57 @@ class PhysicsScene:
                 break
         extra = {"simulator": "physics", "timestep": timestep, **self.timing}
         return monitor.result(truth, self.controller, extra=extra)
+
+    def _start(self) -> tuple[FleetState, FleetState, CommandShaper]:
+        """Reset the physics to the scenario's start; (truth, sensed, shaper) for a run."""
+        if self.split is not None:
+            self.split.reset()
+        else:
+            mujoco.mj_resetData(self.model, self.data)
+            mujoco.mj_forward(self.model, self.data)
+        truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
+        self._sense(truth)
+        self._sense(sensed)
+        return truth, sensed, self._shaper()
+
+    def _control_step(self, speed, steering, shaper: CommandShaper, sensed: FleetState, physics_steps: int) -> int:
+        """Hold the decision (v_ref, φ_ref) (H,) for one control step of `substeps` physics steps: the shaper
+        ramps the commands every physics step, the brake controller sets the pedal, `sensed` takes the 50 Hz
+        samples. Returns the physics step count after it."""
+        timestep = self.physics.timestep
+        if self.split is not None:
+            commands = [shaper.step(speed, steering, timestep) for _ in range(self.substeps)]
+            samples = [j for j in range(1, self.substeps + 1) if (physics_steps + j) % self.sample_every == 0]
+            readings = self.split.advance(np.array([c[0] for c in commands]), np.array([c[1] for c in commands]),
+                                          samples)
+            for rear_axles, yaws in readings:
+                self._place(sensed, rear_axles, yaws)
+            return physics_steps + self.substeps
+        model, data = self.model, self.data
+        for _ in range(self.substeps):
+            shaped_speed, shaped_steering = shaper.step(speed, steering, timestep)
+            pedal = brake_pedal(self.index.rim_speeds(data), shaped_speed, self.brake_saturation, self.brake_span)
+            self.index.write(data, shaped_speed, shaped_steering, pedal)
+            mujoco.mj_step(model, data)
+            physics_steps += 1
+            if physics_steps % self.sample_every == 0:
+                self._sense(sensed)
+        return physics_steps
+
+    def replay(self, speeds, steerings) -> np.ndarray:
+        """Open loop: drive the fleet through K recorded decisions (K, H) (v_ref, φ_ref), each held one control
+        step as in `run`; returns the true rear axles (K+1, H, 2) [m] at the start and after every step.
+
+        Raises PhysicsDiverged (with an empty partial run) if the model blows up."""
+        truth, sensed, shaper = self._start()
+        rear_axles, physics_steps = [truth.rear_axle.copy()], 0
+        for step, (speed, steering) in enumerate(zip(np.asarray(speeds), np.asarray(steerings), strict=True)):
+            physics_steps = self._control_step(speed, steering, shaper, sensed, physics_steps)
+            problem = self._check(step)
+            if problem is not None:
+                monitor = RunMonitor(self.scenario, self.params, self.run_params, False, None)
+                raise PhysicsDiverged(f"replay diverged in control step {step}: {problem}",
+                                      monitor.result(truth, self.controller, extra={"simulator": "physics"}))
+            self._sense(truth)
+            rear_axles.append(truth.rear_axle.copy())
+        return np.array(rear_axles)
