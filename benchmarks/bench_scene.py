@@ -1,22 +1,41 @@
-"""Real-time factor of the physics scene with the controller in the loop, and where the time goes (issue 4).
+"""Real-time factor of the physics scene with the controller in the loop, against its physics-only floor (issues
+4 and 11).
 
-    .venv/bin/python benchmarks/bench_scene.py [--steps 1000] [--timestep 0.01]
+    .venv/bin/python benchmarks/bench_scene.py [--steps 400] [--timestep 0.01]
+        [--scenes three-havs,ten-havs,ten-havs-4cart]
+        [--variants fleet,split,split2] [--repeats 1] [--profile]
 
-Scenes: three-havs, ten-havs (2- and 4-cart tractors alternating), and ten-havs with every tractor
-towing 4 carts (the issue's 10-HAV, 4-cart scene). Each runs `--steps` control steps (20 Hz) in MuJoCo;
-reported: simulated s / wall s on one core, and the split between MuJoCo stepping (with the command
-shaper and the 50 Hz sensing), the controller, the rest (judging, trace), and logging the run to Rerun.
-The paper's Gazebo study ran at 0.04x real time (with a GPU); the issue asks for >= 10x on the
-10-HAV, 4-cart scene, with the controller costing no more than the physics.
+Scenes: three-havs, ten-havs (2- and 4-cart tractors alternating), and ten-havs-4cart (every tractor towing
+4 carts: the issues' 10-HAV, 4-cart scene). Variants, measured side by side in one run, interleaved per scene:
+
+    fleet    one MjModel of the whole fleet, mj_step (the default, PhysicsParams())
+    split    one MjModel per vehicle on mujoco.batch, one thread (PhysicsParams(split_vehicles=True))
+    split2   the same on two threads (threads=2)
+
+Each runs `--steps` control steps (20 Hz) with the controller; then its physics-only floor: the same
+physics (same model, same timestep, the command shaper, the brake controller and the 50 Hz sensing) driven
+open loop through the run's recorded decisions (`PhysicsScene.replay`), without the controller or the judge.
+Reported per variant: RTF = simulated s / wall s of the run, floor = the same of the replay, RTF/floor (how
+much of the physics-only speed the closed loop keeps), cpu RTF (simulated s / CPU s of this process, all
+threads: on a loaded machine the wall figures fall with the load, the CPU ones much less), and the run's
+split into MuJoCo stepping (with shaper and sensing) and controller, and the time to log the run to Rerun
+(RTF+log: the run's RTF counting it). The machine's load average is printed
+before and after: a 2-core machine shared with other jobs gives each run only part of a core.
+`--profile` adds a cProfile of one ten-havs-4cart split2 run (where the time goes).
 """
 
 from __future__ import annotations
 
 import argparse
+import cProfile
 import dataclasses
+import os
+import pstats
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 from pj_app import scenarios
 from pj_app.recording import write_recording
@@ -26,6 +45,12 @@ from pj_core.scenario import Scenario
 from pj_core.vehicle import HAVGeometry
 from pj_mujoco.scene import PhysicsParams, PhysicsScene
 
+VARIANTS = {
+    "fleet": {},
+    "split": {"split_vehicles": True},
+    "split2": {"split_vehicles": True, "threads": 2},
+}
+
 
 def all_four_carts(scenario: Scenario) -> Scenario:
     geometry = HAVGeometry(scenarios.preset_lengths("baggage-4cart"))
@@ -33,39 +58,98 @@ def all_four_carts(scenario: Scenario) -> Scenario:
     return dataclasses.replace(scenario, havs=havs, name=f"{scenario.name}-4cart")
 
 
-def measure(scenario: Scenario, steps: int, timestep: float) -> dict:
-    scene = PhysicsScene(scenario, load_preset("baggage-tractor"), RunParams(max_steps=steps),
-                         PhysicsParams(timestep=timestep))
-    result = scene.run()
+def load_scene(name: str) -> Scenario:
+    return all_four_carts(scenarios.load(name.removesuffix("-4cart"))) if name.endswith("-4cart") \
+        else scenarios.load(name)
+
+
+def load_average() -> str:
+    return " ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
+def measure(scenario: Scenario, steps: int, timestep: float, variant: str) -> dict:
+    physics = PhysicsParams(timestep=timestep, **VARIANTS[variant])
+    params = load_preset("baggage-tractor")
+    speeds, steerings = [], []
+
+    def keep(_step, decision):
+        speeds.append(decision.speed.copy())
+        steerings.append(decision.steering.copy())
+
+    scene = PhysicsScene(scenario, params, RunParams(max_steps=steps), physics)
+    cpu = time.process_time()
+    result = scene.run(on_step=keep)
+    cpu = time.process_time() - cpu
     s = result.summary
-    started = time.perf_counter()
+    floor_scene = PhysicsScene(scenario, params, RunParams(max_steps=steps), physics)
+    wall, floor_cpu = time.perf_counter(), time.process_time()
+    floor_scene.replay(speeds, steerings)
+    wall, floor_cpu = time.perf_counter() - wall, time.process_time() - floor_cpu
+    logging = time.perf_counter()
     with tempfile.TemporaryDirectory() as folder:
         havs = scenario.havs
         write_recording(Path(folder) / "bench.rrd", [{
             "sim": "physics", "trace": result.trace, "lengths": [h.geometry.lengths for h in havs],
             "goals": [h.goals for h in havs], "world": scenario.world, "events": result.events,
             "paths": result.paths}])
-    logging = time.perf_counter() - started
-    wall = s["wall_time_s"]
-    return {"scene": scenario.name, "vehicles": len(scenario.havs), "steps": s["steps"], "sim_s": s["sim_time_s"],
-            "rtf": s["sim_time_s"] / wall, "physics_s": s["physics_s"], "controller_s": s["controller_s"],
-            "other_s": wall - s["physics_s"] - s["controller_s"], "logging_s": logging,
-            "rtf_with_logging": s["sim_time_s"] / (wall + logging)}
+    logging = time.perf_counter() - logging
+    simulated = s["sim_time_s"]
+    rtf, floor = simulated / s["wall_time_s"], simulated / wall
+    return {"scene": scenario.name, "variant": variant, "vehicles": len(scenario.havs), "steps": s["steps"],
+            "outcome": result.outcome, "rtf": rtf, "floor": floor, "of_floor": rtf / floor,
+            "cpu_rtf": simulated / cpu, "cpu_floor": simulated / floor_cpu,
+            "physics_s": s["physics_s"], "controller_s": s["controller_s"], "wall_s": s["wall_time_s"],
+            "logging_s": logging, "rtf_with_logging": simulated / (s["wall_time_s"] + logging)}
+
+
+def profile(steps: int, timestep: float) -> None:
+    scene = PhysicsScene(load_scene("ten-havs-4cart"), load_preset("baggage-tractor"), RunParams(max_steps=steps),
+                         PhysicsParams(timestep=timestep, split_vehicles=True, threads=2))
+    profiler = cProfile.Profile()
+    profiler.enable()
+    scene.run()
+    profiler.disable()
+    print("\nten-havs-4cart, split2: where the time goes (cProfile, wall clock, sorted by own time)")
+    pstats.Stats(profiler).sort_stats("tottime").print_stats(20)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--steps", type=int, default=1000)
-    parser.add_argument("--timestep", type=float, default=0.01)
+    parser.add_argument("--steps", type=int, default=400)
+    parser.add_argument("--timestep", type=float, default=PhysicsParams.timestep)
+    parser.add_argument("--scenes", default="three-havs,ten-havs,ten-havs-4cart")
+    parser.add_argument("--variants", default=",".join(VARIANTS))
+    parser.add_argument("--repeats", type=int, default=1, help="rounds over the variants (interleaved)")
+    parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
-    scenes = [scenarios.load("three-havs"), scenarios.load("ten-havs"), all_four_carts(scenarios.load("ten-havs"))]
-    print(f"timestep {args.timestep * 1e3:.0f} ms, {args.steps} control steps per scene, one core\n")
-    print(f"{'scene':>16} {'veh':>4} {'sim s':>6} {'RTF':>6} {'physics s':>10} {'controller s':>13} "
-          f"{'other s':>8} {'logging s':>10} {'RTF+log':>8}")
-    for scenario in scenes:
-        r = measure(scenario, args.steps, args.timestep)
-        print(f"{r['scene']:>16} {r['vehicles']:>4} {r['sim_s']:>6.1f} {r['rtf']:>5.1f}x {r['physics_s']:>10.2f} "
-              f"{r['controller_s']:>13.2f} {r['other_s']:>8.2f} {r['logging_s']:>10.2f} {r['rtf_with_logging']:>7.1f}x")
+    variants = args.variants.split(",")
+    unknown = [v for v in variants if v not in VARIANTS]
+    if unknown:
+        parser.error(f"--variants: unknown {unknown}; known {list(VARIANTS)}")
+    print(f"timestep {args.timestep * 1e3:g} ms, {args.steps} control steps per run, cpus {os.cpu_count()}, "
+          f"load average before {load_average()}\n")
+    print(f"{'scene':>15} {'variant':>7} {'veh':>3} {'steps':>5} {'outcome':>9} {'RTF':>6} {'floor':>6} "
+          f"{'RTF/floor':>9} {'cpu RTF':>8} {'cpu floor':>9} {'physics s':>9} {'control s':>9} {'logging s':>9} "
+          f"{'RTF+log':>7}")
+    for name in args.scenes.split(","):
+        scenario = load_scene(name)
+        rows: dict[str, list[dict]] = {v: [] for v in variants}
+        for _ in range(args.repeats):
+            for variant in variants:
+                rows[variant].append(measure(scenario, args.steps, args.timestep, variant))
+        for variant in variants:
+            runs = rows[variant]
+            r = runs[0]
+            median = {k: float(np.median([run[k] for run in runs])) for k in
+                      ("rtf", "floor", "of_floor", "cpu_rtf", "cpu_floor", "physics_s", "controller_s", "logging_s",
+                       "rtf_with_logging")}
+            print(f"{r['scene']:>15} {variant:>7} {r['vehicles']:>3} {r['steps']:>5} {r['outcome']:>9} "
+                  f"{median['rtf']:>5.1f}x {median['floor']:>5.1f}x {median['of_floor']:>9.2f} "
+                  f"{median['cpu_rtf']:>7.1f}x {median['cpu_floor']:>8.1f}x {median['physics_s']:>9.2f} "
+                  f"{median['controller_s']:>9.2f} {median['logging_s']:>9.2f} {median['rtf_with_logging']:>6.1f}x")
+    print(f"\nload average after {load_average()}")
+    if args.profile:
+        profile(args.steps, args.timestep)
 
 
 if __name__ == "__main__":
