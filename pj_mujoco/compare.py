@@ -35,7 +35,8 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -282,11 +283,49 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
 # --- running it --------------------------------------------------------------------------------------
 
 
+def simulate(simulator: str, scenario: Scenario, params: ControllerParams, run: RunParams, physics: PhysicsParams,
+             context_hav: int | None = None, on_step=None, controller: ControllerSpec | None = None,
+             on_scene=None, specs: Sequence[VehicleSpec] | None = None) -> tuple[RunResult, str | None]:
+    """One simulator's run of `scenario`: (result, error), error being why a physics run stopped early
+    (PhysicsDiverged; the result is then the part before it) or None. A top-level function, so that an
+    Executor can run it in another process (`compare` for the arguments)."""
+    if simulator == "twin":
+        return Twin(scenario, params, run, controller=controller).run(context_hav=context_hav, on_step=on_step), None
+    if simulator == "actuated":
+        return actuated_twin(scenario, params, run, physics, controller=controller).run(
+            context_hav=context_hav, on_step=on_step), None
+    try:
+        scene = PhysicsScene(scenario, params, run, physics, specs=specs, controller=controller)
+        if on_scene is not None:
+            on_scene(scene)
+        return scene.run(context_hav=context_hav, on_step=on_step), None
+    except PhysicsDiverged as diverged:
+        return diverged.partial, str(diverged)
+
+
+def _check_simulators(simulators: Sequence[str]) -> None:
+    unknown = [s for s in simulators if s not in SIMULATORS]
+    if unknown or len(set(simulators)) < 2:
+        raise ValueError(f"simulators must name at least two of {list(SIMULATORS)}; got {list(simulators)}")
+
+
+def _comparison(scenario: Scenario, params: ControllerParams, physics: PhysicsParams,
+                finished: dict[str, tuple[RunResult, str | None]], controller: ControllerSpec | None) -> Comparison:
+    """The Comparison of finished runs {simulator: (result, error)}, in SIMULATORS order."""
+    runs = {name: finished[name][0] for name in SIMULATORS if name in finished}
+    errors = {name: finished[name][1] for name in runs if finished[name][1] is not None}
+    outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}
+    per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes)
+    settings = {"acceleration": physics.acceleration, "steering_rate": physics.steering_rate,
+                "timestep": physics.timestep, "controller": "PreventJack" if controller is None else controller.path}
+    return Comparison(scenario, runs, per_pair, per_hav, series, errors, settings)
+
+
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
             on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
             controller: ControllerSpec | None = None, on_scene=None,
-            specs: Sequence[VehicleSpec] | None = None) -> Comparison:
+            specs: Sequence[VehicleSpec] | None = None, executor: Executor | None = None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
@@ -299,42 +338,61 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     specs: the physical vehicles of the physics run, one per HAV (default: each HAV's preset). Both twins keep
     the HAVs' presets (their identified actuators and limits): a spec that differs from its preset is a real
     vehicle that differs from the nominal one the kinematic side assumes (the validity map, issue 14).
+    executor: where the simulators run (`compare_settings`): None = one after the other in this process;
+    a process pool runs them side by side (the same results bit for bit; on_step, progress and on_scene
+    need None).
     """
-    unknown = [s for s in simulators if s not in SIMULATORS]
-    if unknown or len(set(simulators)) < 2:
-        raise ValueError(f"simulators must name at least two of {list(SIMULATORS)}; got {list(simulators)}")
-    params, run, physics = params or ControllerParams(), run or COMPARISON_RUN, physics or PhysicsParams()
-    runs: dict[str, RunResult] = {}
-    errors: dict[str, str] = {}
-    for name in SIMULATORS:
-        if name not in simulators:
-            continue
-        if name == "twin" and twin is not None:
-            runs[name] = twin
-            continue
-        with (progress(name) if progress is not None else contextlib.nullcontext(None)) as tick:
-            def step(k, decision, _name=name, _tick=tick):
-                if on_step is not None:
-                    on_step(_name, k, decision)
-                if _tick is not None:
-                    _tick(k, decision)
+    return next(compare_settings(scenario, params, run, [physics or PhysicsParams()], context_hav=context_hav,
+                                 twin=twin, on_step=on_step, simulators=simulators, progress=progress,
+                                 controller=controller, on_scene=on_scene, specs=specs, executor=executor))
 
-            if name == "twin":
-                runs[name] = Twin(scenario, params, run, controller=controller).run(context_hav=context_hav,
-                                                                                    on_step=step)
-            elif name == "actuated":
-                runs[name] = actuated_twin(scenario, params, run, physics, controller=controller).run(
-                    context_hav=context_hav, on_step=step)
-            else:
-                try:
-                    scene = PhysicsScene(scenario, params, run, physics, specs=specs, controller=controller)
-                    if on_scene is not None:
-                        on_scene(scene)
-                    runs[name] = scene.run(context_hav=context_hav, on_step=step)
-                except PhysicsDiverged as diverged:
-                    runs[name], errors[name] = diverged.partial, str(diverged)
-    outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}
-    per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes)
-    settings = {"acceleration": physics.acceleration, "steering_rate": physics.steering_rate,
-                "timestep": physics.timestep, "controller": "PreventJack" if controller is None else controller.path}
-    return Comparison(scenario, runs, per_pair, per_hav, series, errors, settings)
+
+def compare_settings(scenario: Scenario, params: ControllerParams | None, run: RunParams | None,
+                     settings: Sequence[PhysicsParams], *, context_hav: int | None = 0,
+                     twin: RunResult | None = None, on_step=None, simulators: Sequence[str] = SIMULATORS,
+                     progress=None, controller: ControllerSpec | None = None, on_scene=None,
+                     specs: Sequence[VehicleSpec] | None = None,
+                     executor: Executor | None = None) -> Iterator[Comparison]:
+    """`compare` for each PhysicsParams of `settings` (the sweep), the ideal twin run once for all of them;
+    yields one Comparison per setting, in order.
+
+    With an executor every run of every setting is submitted at the first `next` (they are independent),
+    and each Comparison is measured here once its runs are back; runs, outcomes and measures are those of
+    the serial loop (executor None) bit for bit.
+    """
+    _check_simulators(simulators)
+    if executor is not None and (on_step is not None or progress is not None or on_scene is not None):
+        raise ValueError("compare: on_step, progress and on_scene need executor=None (the runs go to other "
+                         "processes)")
+    params, run = params or ControllerParams(), run or COMPARISON_RUN
+    settings = list(settings)
+    if not settings:
+        raise ValueError("compare_settings needs at least one PhysicsParams; got none")
+    jobs = [("twin", 0)] if "twin" in simulators and twin is None else []
+    jobs += [(name, k) for k in range(len(settings)) for name in SIMULATORS
+             if name in simulators and name != "twin"]
+
+    def serial(name: str, k: int) -> tuple[RunResult, str | None]:
+        with (progress(name) if progress is not None else contextlib.nullcontext(None)) as tick:
+            def step(i, decision, _name=name, _tick=tick):
+                if on_step is not None:
+                    on_step(_name, i, decision)
+                if _tick is not None:
+                    _tick(i, decision)
+
+            return simulate(name, scenario, params, run, settings[k], context_hav, step, controller, on_scene, specs)
+
+    futures = {} if executor is None else {
+        job: executor.submit(simulate, job[0], scenario, params, run, settings[job[1]], context_hav, None, controller,
+                             None, specs)
+        for job in jobs}
+
+    def result(job):
+        return serial(*job) if executor is None else futures[job].result()
+
+    twin_run = (twin, None) if twin is not None else result(("twin", 0)) if ("twin", 0) in jobs else None
+    for k, physics in enumerate(settings):
+        finished = {name: result((name, k)) for name in SIMULATORS if name != "twin" and (name, k) in jobs}
+        if twin_run is not None:
+            finished["twin"] = twin_run
+        yield _comparison(scenario, params, physics, finished, controller)

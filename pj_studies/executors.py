@@ -7,6 +7,9 @@
     scheduler="tcp://host:port" an existing Dask scheduler: `Client(address).get_executor()` (~1.5 ms per
                                task); its workers need this package installed (pip install -e . there)
 
+Each pool worker runs BLAS and OpenMP on one thread (`one_blas_thread`): the workers already fill the CPUs,
+and OpenBLAS's own threads made the controller's upsampling matmul about 3x dearer in CPU from ~30 HAVs on
+(issue 11). Dask's nanny sets the same variables for its workers (OMP_NUM_THREADS=1 and the like) itself.
 Dask is imported only on the Dask paths. `Backend.window()` is how many tasks the runner keeps in flight
 (twice the workers, so none idles); `Backend.recreate()` replaces a process pool that a dead worker broke.
 Pool workers die with their parent: each one watches its parent's pid (`exit_with_parent`), so a SIGKILL
@@ -52,6 +55,27 @@ def exit_with_parent(parent_pid: int) -> None:
                 os._exit(1)
 
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "BLIS_NUM_THREADS",
+                         "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+"""The environment variables that size the BLAS / OpenMP thread pools of numpy's and scipy's libraries."""
+
+
+def one_blas_thread() -> None:
+    """Pool-worker initializer: one BLAS / OpenMP thread in this process. The variables cover a library not
+    loaded yet, threadpoolctl one that is (a spawned worker has imported numpy by the time it runs this)."""
+    from threadpoolctl import threadpool_limits
+
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ[name] = "1"
+    threadpool_limits(limits=1)
+
+
+def init_worker(parent_pid: int) -> None:
+    """The process pools' initializer: `exit_with_parent` and `one_blas_thread`."""
+    exit_with_parent(parent_pid)
+    one_blas_thread()
 
 
 class InProcessExecutor(Executor):
@@ -100,7 +124,7 @@ class ProcessPoolBackend(Backend):
         super().__init__(self._new_pool(workers), f"process pool with {workers} workers", workers)
 
     def _new_pool(self, workers: int) -> ProcessPoolExecutor:
-        return ProcessPoolExecutor(max_workers=workers, mp_context=self.context, initializer=exit_with_parent,
+        return ProcessPoolExecutor(max_workers=workers, mp_context=self.context, initializer=init_worker,
                                    initargs=(os.getpid(),))
 
     def recreate(self) -> None:

@@ -43,6 +43,36 @@ def add_physics_arguments(parser) -> None:
     add_controller_arguments(parser)
     parser.add_argument("--out", required=True, help="output folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="processes that run the simulators side by side (default: the CPUs available; "
+                             "1 = one after the other in this process, with a progress bar per run); the results "
+                             "are the same bit for bit")
+    parser.add_argument("--split-vehicles", action="store_true",
+                        help="physics: one MuJoCo model per vehicle on mujoco.batch (faster on several cores; "
+                             "open loop within 1 mm of the fleet model, not bit-identical)")
+    parser.add_argument("--threads", type=int, default=default(PhysicsParams, "threads"),
+                        help="physics threads with --split-vehicles (default %(default)s)")
+
+
+def simulator_pool(workers: int | None, jobs: int):
+    """The executor for `workers` (None: the CPUs available) running `jobs` independent runs, as a context
+    manager yielding None where one process is enough (serial, in this process)."""
+    import contextlib
+
+    from pj_studies.executors import default_workers, open_backend
+
+    workers = default_workers() if workers is None else workers
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"--workers must be an integer >= 1; got {workers!r}")
+    if min(workers, jobs) <= 1:
+        return contextlib.nullcontext(None)
+
+    @contextlib.contextmanager
+    def pool():
+        with open_backend(min(workers, jobs)) as backend:
+            yield backend.executor
+
+    return pool()
 
 
 def register(subparsers) -> None:
@@ -126,9 +156,12 @@ def run_command(args) -> int:
     if not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
     steer_rate = None if args.steer_rate is None else math.radians(args.steer_rate)
-    physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate)
+    physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate,
+                            split_vehicles=args.split_vehicles, threads=args.threads)
     run = dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
     params = load_preset(args.params)
+    if args.video and args.split_vehicles:
+        raise ValueError("--video films the fleet model (one MuJoCo model of the whole fleet): drop --split-vehicles")
     film = video_recorder(args, scenario, simulators, params.dt)
 
     def on_step(simulator, k, decision):
@@ -136,10 +169,14 @@ def run_command(args) -> int:
             film.on_step(k)
 
     try:
-        result = compare.compare(scenario, params, run, physics, context_hav=args.context_hav, simulators=simulators,
-                                 progress=None if args.no_progress else progress_bars(run.max_steps),
-                                 on_scene=None if film is None else film.attach,
-                                 on_step=None if film is None else on_step, controller=controller)
+        # A video films the physics scene in this process: with --video the simulators run here, in turn.
+        with simulator_pool(1 if film is not None else args.workers, len(simulators)) as executor:
+            bars = None if args.no_progress or executor is not None else progress_bars(run.max_steps)
+            result = compare.compare(scenario, params, run, physics, context_hav=args.context_hav,
+                                     simulators=simulators, progress=bars,
+                                     on_scene=None if film is None else film.attach,
+                                     on_step=None if film is None else on_step, controller=controller,
+                                     executor=executor)
     finally:
         if film is not None:
             film.close()

@@ -3,7 +3,8 @@
     pj sweep --scenario ten-havs --accel 0.5,1,2,4,inf --out out/sweep
     pj sweep --scenario three-havs --accel 1,4 --steer-rate 20,35,inf --out out/sweep
 
-The ideal twin runs once; the other simulators (--simulators) once per setting. One row per setting,
+The ideal twin runs once; the other simulators (--simulators) once per setting, all of them side by side in
+--workers processes (the same results as one after the other). One row per setting,
 written as sweep.parquet and printed. The paper saw paths grow more similar as the allowed acceleration
 grows (section 5.3): the columns say whether ours do, with measures that are not the start-up lag
 (pj_mujoco/compare.py): per pair the median over HAVs of the equal-arc Fréchet distance and of the
@@ -44,7 +45,6 @@ def register(subparsers) -> None:
 
 
 def run_command(args) -> int:
-    import contextlib
     from pathlib import Path
 
     import pandas as pd
@@ -52,9 +52,8 @@ def run_command(args) -> int:
 
     from pj_app import scenarios
     from pj_app.commands import controller_spec
-    from pj_app.commands.compare import check_writable, parse_simulators, progress_bars
+    from pj_app.commands.compare import check_writable, parse_simulators, progress_bars, simulator_pool
     from pj_core.params import load_preset
-    from pj_core.twin import Twin
     from pj_mujoco import compare
     from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
@@ -67,22 +66,25 @@ def run_command(args) -> int:
     check_writable(out)
     params, run_params = load_preset(args.params), dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
     bars = None if args.no_progress else progress_bars(run_params.max_steps)
-    twin = None
-    if "twin" in simulators:
-        with bars("twin") if bars else contextlib.nullcontext(None) as tick:
-            twin = Twin(scenario, params, run_params, controller=controller).run(on_step=tick)
     rows = []
     settings = [(a, r) for r in rates for a in accelerations]
+    physics = [PhysicsParams(timestep=args.timestep, acceleration=a, steering_rate=r,
+                             split_vehicles=args.split_vehicles, threads=args.threads) for a, r in settings]
     quiet = True if args.no_progress else None  # None: a bar only on a terminal
-    for acceleration, rate in tqdm(settings, desc="settings", unit="setting", disable=quiet):
-        physics = PhysicsParams(timestep=args.timestep, acceleration=acceleration, steering_rate=rate)
-        result = compare.compare(scenario, params, run_params, physics, context_hav=None, twin=twin,
-                                 simulators=simulators, progress=bars, controller=controller)
-        row = result.run_summary()
-        row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
-        row["physics_error"] = result.physics_error
-        rows.append(row)
-        pd.DataFrame(rows).to_parquet(out / "sweep.parquet", index=False)  # after every run: nothing is lost
+    # The ideal twin once; every other run of every setting is independent: side by side with --workers
+    # (a bar per run only when they run here, one after the other).
+    runs = 1 + len(settings) * len([s for s in simulators if s != "twin"])
+    with simulator_pool(args.workers, runs) as executor:
+        results = compare.compare_settings(scenario, params, run_params, physics, context_hav=None,
+                                           simulators=simulators, progress=bars if executor is None else None,
+                                           controller=controller, executor=executor)
+        for (_, rate), result in zip(tqdm(settings, desc="settings", unit="setting", disable=quiet), results,
+                                     strict=True):
+            row = result.run_summary()
+            row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
+            row["physics_error"] = result.physics_error
+            rows.append(row)
+            pd.DataFrame(rows).to_parquet(out / "sweep.parquet", index=False)  # after every setting: nothing is lost
     table = pd.DataFrame(rows)
     print(format_sweep(table, simulators))
     print(f"\nsweep table: {out / 'sweep.parquet'}")
