@@ -5,7 +5,11 @@
 
 Real-time factor = simulated seconds / wall seconds of `mj_step` alone (one core, no controller, no
 Python per step beyond the loop: the commands are set once), for 1, 3 and 10 vehicles with 2 and 4 carts
-driving a steady 12° turn at 3 m/s. The timestep sweep drives one 4-cart vehicle through the same turn
+driving a steady 12° turn at 3 m/s; beside the 4-cart fleet model, the split model of the same vehicles (one
+MjModel each, `pj_mujoco.split`) stepped by `mujoco.batch` five substeps a call on one and on two threads:
+the physics-only floors of benchmarks/bench_scene.py's variants. The load average is printed: on a shared
+2-core machine the wall figures fall with it, and the two-thread one only gains on an idle second core.
+The timestep sweep drives one 4-cart vehicle through the same turn
 (with the CommandShaper, like the tests) and reports the largest steady-state articulation error
 against the kinematic model; a timestep is "good" while that stays below the tests' 0.1° tolerance and
 no MuJoCo warning fires. Beside it: the speed and steering step responses (peak acceleration over
@@ -16,10 +20,12 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import mujoco
 import numpy as np
+from mujoco import batch as mujoco_batch
 
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import articulation
@@ -55,6 +61,32 @@ def real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float
     if warnings:
         raise RuntimeError(f"{name} x{n_vehicles} at {timestep} s: {warnings} MuJoCo warnings")
     return steps * timestep / wall, iterations / steps
+
+
+def split_real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float, threads: int) -> float:
+    """Real-time factor of the same fleet as one model per vehicle in a mujoco.batch, 5 substeps per call."""
+    spec = preset(name)
+    models = [mjcf.fleet_spec(spec, [pose], timestep=timestep).compile()
+              for pose in mjcf.side_by_side_poses(n_vehicles, spec)]
+    for model in models:  # the fleet model's choice of Jacobian (pj_mujoco.split)
+        model.opt.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE if n_vehicles * model.nv >= 60 \
+            else mujoco.mjtJacobian.mjJAC_DENSE
+    batch = mujoco_batch.Batch(models[0], n_vehicles, threads)
+    batch.set_models(models)
+    batch.reset()
+    data = mujoco.MjData(models[0])
+    state.write_command(data, state.vehicle_handles(models[0], 0), SPEED, PHI)
+    batch.bind("ctrl")[:] = data.ctrl
+    substeps = 5
+    batch.step(nstep=round(1.0 / timestep))  # spin up
+    calls = max(1, round(seconds / timestep / substeps))
+    start = time.perf_counter()
+    for _ in range(calls):
+        batch.step(nstep=substeps)
+    wall = time.perf_counter() - start
+    if (batch.warning[..., 1] > 0).any():
+        raise RuntimeError(f"{name} x{n_vehicles} split at {timestep} s: MuJoCo warnings")
+    return calls * substeps * timestep / wall
 
 
 def steady_state_error(timestep: float, duration: float = 30.0) -> tuple[float, int]:
@@ -104,15 +136,16 @@ def main() -> None:
     args = parser.parse_args()
     seconds = 2.0 if args.quick else 10.0
 
-    print(f"Real-time factors (sim s / wall s, one core), timestep {args.timestep * 1e3:g} ms, "
-          f"{SPEED} m/s, {math.degrees(PHI):g}° turn")
-    print(f"{'vehicles':>8} | {'2 carts':>16} | {'4 carts':>16}")
+    print(f"Real-time factors (sim s / wall s), timestep {args.timestep * 1e3:g} ms, "
+          f"{SPEED} m/s, {math.degrees(PHI):g}° turn; load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print(f"{'vehicles':>8} | {'2 carts':>16} | {'4 carts':>16} | {'4 carts split':>13} | {'split 2 thr':>11}")
     for n in (1, 3, 10):
         cells = []
         for name in ("baggage-2cart", "baggage-4cart"):
             rtf, iterations = real_time_factor(name, n, args.timestep, seconds)
             cells.append(f"{rtf:7.1f}x ({iterations:.1f} it)")
-        print(f"{n:>8} | {cells[0]:>16} | {cells[1]:>16}")
+        split = [f"{split_real_time_factor('baggage-4cart', n, args.timestep, seconds, t):7.1f}x" for t in (1, 2)]
+        print(f"{n:>8} | {cells[0]:>16} | {cells[1]:>16} | {split[0]:>13} | {split[1]:>11}")
 
     print(f"\nSteady-state articulation error, 4 carts, vs timestep (good: < {TOLERANCE_DEG}°, no warnings)")
     print(f"{'dt [ms]':>8} | {'max error [deg]':>15} | {'warnings':>8} | {'a_peak/a_max':>12} | "
