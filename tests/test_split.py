@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pj_app import scenarios
+from pj_app.cli import main
 from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_mujoco.scene import PhysicsParams, PhysicsScene
@@ -93,3 +94,13 @@ def test_the_split_model_repeats_bit_for_bit_on_one_or_two_threads():
 def test_bad_split_settings_are_refused_naming_the_field(fields, message):
     with pytest.raises(ValueError, match=message):
         PhysicsParams(**fields)
+
+
+@pytest.mark.parametrize("command, options, message", [
+    ("compare", ["--threads", "2"], "PhysicsParams.threads"),
+    ("sweep", ["--threads", "2", "--accel", "1"], "PhysicsParams.threads"),
+    ("compare", ["--workers", "0"], "--workers"),
+])
+def test_the_cli_refuses_bad_physics_and_worker_settings_by_name(command, options, message, tmp_path, capsys):
+    assert main([command, *options, "--out", str(tmp_path / "out")]) == 2
+    assert message in capsys.readouterr().err
