@@ -83,10 +83,13 @@ def test_the_earlier_presets_keep_the_parameter_dict_that_run_ids_hash(name, dig
 
 # -- parameters and the preset ---------------------------------------------------------------------------
 
-def test_the_physical_preset_is_the_baggage_tractor_preset_plus_the_physical_part_and_an_odd_grid(tmp_path):
+def test_the_physical_preset_is_the_baggage_tractor_preset_plus_the_physical_part_an_odd_grid_and_a_wider_evade_band(
+        tmp_path):
     base, physical = load_preset("baggage-tractor").to_dict(), PHYSICAL.to_dict()
     assert physical.pop("physical") == dataclasses.asdict(LIMITS)
     assert physical.pop("grid")["n_phi_int"] == 41 and base.pop("grid")["n_phi_int"] == 40
+    evade, base_evade = physical.pop("evade"), base.pop("evade")
+    assert evade.pop("band") == 25.0 and base_evade.pop("band") == 10.0 and evade == base_evade
     assert physical == base
     save_preset(PHYSICAL, tmp_path / "again.json", "round trip")
     assert load_preset(tmp_path / "again.json") == PHYSICAL
