@@ -1130,8 +1130,10 @@ def write_recording(
         log_splits(rec, per_pair, dt, names)
     rec.flush()
     if web_url is not None:
+        web_url = web_url.replace("0.0.0.0", "127.0.0.1")  # the server binds every interface; browse locally
         rr.serve_web_viewer(open_browser=True, connect_to=web_url)
-        print(f"serving the recording at {web_url} (web viewer: http://localhost:9090); Ctrl-C to stop")
+        print(f"serving the recording at {web_url}, web viewer http://127.0.0.1:9090/?url="
+              f"{web_url.replace(':', '%3A').replace('/', '%2F').replace('+', '%2B')}; Ctrl-C to stop")
         _wait_until_interrupted()
     rec.disconnect()
     return path
