@@ -4,12 +4,12 @@
 
 Runs the comparison of `make demo` (three-havs, baggage-tractor controller, all three simulators), writes
 its recording following the HAV of the first physics collision, and screenshots it with
-tools/viewer_check.py at the end of the recording (the physics run of three-havs ends in a deadlock with
-that HAV's footprint still overlapping another's):
+tools/viewer_check.py (the web viewer opens a recording at its end):
 
-    viewer_default.png    the default layout
-    viewer_collision.png  the follow view alone (blueprint "follow"): footprints red while they overlap
-    viewer_signals.png    that HAV's plots and context maps (blueprint "signals")
+    viewer_default.png    the default layout, the whole recording
+    viewer_collision.png  the follow view alone (blueprint "follow") in the recording cut 4 steps after that
+                          collision (`until_step`): footprints red while they overlap
+    viewer_signals.png    that HAV's plots and context maps (blueprint "signals"), the same cut recording
 
 Each screenshot is taken once its views are drawn (the simulators' colours show in them).
 """
@@ -49,25 +49,58 @@ SHOTS = {
 """File -> (blueprint layout, regions that must show the simulators' colours)."""
 
 
-def make_figures(comparison, out: Path, folder: Path, tools=None) -> dict[str, list[str]]:
+def until_step(comparison, last: int):
+    """The comparison cut after control step `last`: traces, events, paths, context maps and divergence up to
+    it, no outcome (the runs go on). The web viewer opens a recording at its end, so a recording cut just
+    after a collision opens on it; and it loads a short recording in full, also on a loaded machine."""
+    import dataclasses
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    runs = {}
+    dt = next(iter(comparison.runs.values())).summary["dt"]
+    for sim, run in comparison.runs.items():
+        keep = np.asarray(run.trace["step"]) <= last
+        maps = dict(run.context_maps) if run.context_maps else None
+        if maps is not None:
+            inside = np.asarray(maps["steps"]) <= last
+            for key in ("steps", "filtered", "blocked", "fleet_filtered", "fleet_blocked"):
+                maps[key] = np.asarray(maps[key])[inside]
+        runs[sim] = dataclasses.replace(
+            run, summary=None, trace={k: np.asarray(v)[keep] for k, v in run.trace.items()},
+            events=[e for e in run.events if e["step"] <= last], paths=[p for p in run.paths if p["step"] <= last],
+            context_maps=maps)
+    divergence = comparison.divergence[comparison.divergence["t"] <= last * dt + 1e-9]
+    per_pair = comparison.per_pair[comparison.per_pair["split_step"] <= last]
+    return SimpleNamespace(scenario=comparison.scenario, runs=runs, divergence=divergence, per_pair=per_pair,
+                           errors={})
+
+
+def make_figures(comparison, out: Path, folder: Path, tools=None, skip=()) -> dict[str, list[str]]:
     """Write the recording of `comparison` and its blueprints into `folder`, the screenshots into `out`;
-    returns the check lines per screenshot."""
+    returns the check lines per screenshot (`skip`: files to keep where they exist). The collision and signal
+    figures come from the recording cut four control steps after the first physics collision (`until_step`)."""
     from pj_app import recording as rl
     from pj_core.params import load_preset
 
     tools = tools or _viewer_check()
-    _, hav = first_collision(comparison)
+    step, hav = first_collision(comparison)
     limit = load_preset("baggage-tractor").jackknife.limit
-    rrd = rl.write_comparison_recording(folder / "recording.rrd", comparison, follow=hav, limit=limit)
-    runs = rl.comparison_runs(comparison, limit)
+    cut = until_step(comparison, step + 4)
+    full = rl.write_comparison_recording(folder / "recording.rrd", comparison, follow=hav, limit=limit)
+    short = rl.write_comparison_recording(folder / "collision.rrd", cut, follow=hav, limit=limit)
+    runs = rl.comparison_runs(cut, limit)
     colours = [rl._colour(sim, None) for sim in comparison.runs]
     report = {}
     for name, (layout, regions) in SHOTS.items():
+        if (out / name).exists() and name in skip:
+            continue
+        rrd = full if layout == "default" else short
         blueprint = None
         if layout != "default":
             blueprint = folder / f"{layout}.rbl"
-            rl.recording_blueprint(runs, comparison.divergence, follow=hav, layout=layout).save("prevent-jack",
-                                                                                                  blueprint)
+            rl.recording_blueprint(runs, cut.divergence, follow=hav, layout=layout).save("prevent-jack", blueprint)
 
         def ready(png, regions=regions):
             return all(passed for passed, _ in tools.check(png, regions, colours))
