@@ -281,7 +281,7 @@ class PreventJack:
         physical = params.physical
         # The physical controller's first step knows no velocities and assumes the others may be coming at
         # full speed: what that blocks is a wait for the first estimate, not a deadlock.
-        first_wait = physical is not None and physical.closing_motion and self.previous_positions is None
+        first_wait = physical is not None and self._motion_unknown()
         positions, radii, world = obs.rear_axle, self.radii, self.world
         gap = self._gaps(obs, index)  # (k, H) current separations g = ‖p_i − p_h‖ − d_{i,h}, inf to oneself
         if physical is None:
@@ -420,6 +420,10 @@ class PreventJack:
             return np.zeros_like(obs.rear_axle)
         return self.world.displacement(self.previous_positions, obs.rear_axle) / self.params.dt
 
+    def _motion_unknown(self) -> bool:
+        """The physical controller sweeps the others along their motion but has no velocity estimate yet."""
+        return self.params.physical.closing_motion and self.previous_positions is None
+
     def _hold_speed(self, index, speed):
         """The speed each action's rollout holds for t_l: v, or with `shape_commands` at least the last
         executed speed less a_b·Δt (what `_physical_command` executes). speed: (k, A). returns (k, A)."""
@@ -449,7 +453,7 @@ class PreventJack:
             sweep_length = np.hypot(sweeps[:, 0], sweeps[:, 1])[None, :]
         else:
             sweep_length = np.hypot(velocities[:, 0], velocities[:, 1])[None, :] * self.braking_horizon[index][:, None]
-        unknown = self.braking_reach if (physical.closing_motion and self.previous_positions is None) else None
+        unknown = self.braking_reach if self._motion_unknown() else None
         # A rollout stays within the HAV's braking reach of its rear axle and another's swept footprint
         # within its sweep of its own: rows with nobody that close (clearance included) are exactly 0.
         near = self.braking_reach[index][:, None] + sweep_length + physical.clearance
@@ -530,10 +534,7 @@ class PreventJack:
 
     def _gaps(self, obs: Observation, index):
         """(len(index), H) separations g = ‖p_i − p_h‖ − (d_i + d_h) [m] of HAVs `index` to all; inf to oneself."""
-        offsets = self.world.displacement(obs.rear_axle[index][:, None, :], obs.rear_axle[None, :, :])
-        gap = np.hypot(offsets[..., 0], offsets[..., 1]) - (self.radii[index][:, None] + self.radii[None, :])
-        gap[np.arange(len(index)), index] = np.inf
-        return gap
+        return self._separations(obs.rear_axle[index][:, None, :], index, obs.rear_axle)[:, 0]
 
     def _fails_danger(self, obs: Observation, index, speed, steering, may_collide: bool):
         """(len(index),) True where the action (speed, steering) per HAV would be blocked."""
