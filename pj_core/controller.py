@@ -472,13 +472,6 @@ class PreventJack:
                 gaps = gaps - unknown[None, None, :]
             # Where each rollout comes to rest: an action inside the clearance must end further away than now.
             escape_gaps = self._separations(samples[:, :, -1], sub, obs.rear_axle) if physical.clearance > 0 else None
-            if escape_gaps is not None and physical.escape_distance > 0:
-                # ... or where the action, held, leads over the escape distance.
-                curvature = np.tan(steering[rows]) / wheelbase[rows][:, None]
-                ends = kinematics.arc_samples(obs.rear_axle[sub][:, None, :],
-                                              np.broadcast_to(obs.headings[sub, 0][:, None], curvature.shape),
-                                              curvature, [physical.escape_distance])[:, :, 0]
-                escape_gaps = np.maximum(escape_gaps, self._separations(ends, sub, obs.rear_axle))
             collision[rows] = clearance_danger(gaps, escape_gaps, gap[rows], physical.clearance)
         dangers = {
             "collision": collision,

@@ -270,7 +270,6 @@ class PhysicalParams:
     others_brake          bool              sweep each other HAV over its own braking reach
                                             |u_h| t_l + |u_h|² / (2 a_b), not |u_h| T
     clearance             c        [m]      separation an action may enter only to come to rest further away
-    escape_distance       d_esc    [m]      or to end further away when held over d_esc (0: rest point only)
     goal_slowdown         bool              block speeds above max(√(2 a_b d_goal), v_1)
     shape_commands        bool              the executed speed falls by at most a_b·Δt and the steering
                                             moves by at most φ̇^max·Δt per step, so that the HAV (in the
@@ -300,12 +299,11 @@ class PhysicalParams:
     # Room for a 1.8 m baggage tractor standing next to another train to turn away at 1-2 m/s with its
     # steering ramping at 35 °/s (three-havs deadlocked at 0.09 m with c = 0); ours, not tuned.
     clearance: float = 2.0
-    escape_distance: float = 0.0
 
     def __post_init__(self) -> None:
         _check_limits(self, "PhysicalParams")
         _positive("PhysicalParams", prediction_distance=self.prediction_distance)
-        _non_negative("PhysicalParams", clearance=self.clearance, escape_distance=self.escape_distance)
+        _non_negative("PhysicalParams", clearance=self.clearance)
 
     @property
     def limits(self) -> VehicleLimits:
@@ -379,11 +377,23 @@ def _int(value: Any) -> bool:
 _OPTIONAL_SECTIONS = {"physical": PhysicalParams}
 """ControllerParams fields that are None unless a preset gives them (then built from their mapping)."""
 
+RETIRED = {("ControllerParams.physical", "escape_distance"): 0.0}
+"""Fields that are gone, each with the value that turned it off: files written while it existed (study folders,
+saved presets) still load when they hold that value, and any other value is an error naming the field.
+escape_distance (d_esc, an action inside the clearance could also end further away when held over d_esc) was an
+experiment of issue 9 that was not kept (docs/comparison.md, commit 285593b)."""
+
 
 def _from_dict(cls, data: dict[str, Any], where: str):
     if not isinstance(data, dict):
         raise ValueError(f"{where} must be a mapping; got {type(data).__name__}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
+    for (section, name), off in RETIRED.items():
+        if section == where and name in data:
+            if data[name] != off:
+                raise ValueError(f"{where}.{name} was removed; only its off value {off!r} still loads, got "
+                                 f"{data[name]!r}")
+            data = {key: value for key, value in data.items() if key != name}
     unknown = sorted(set(data) - set(fields))
     if unknown:
         raise ValueError(f"unknown key(s) {unknown} in {where}; allowed: {sorted(fields)}")

@@ -345,3 +345,15 @@ def test_the_physical_preset_drives_a_random_fleet_in_the_twin_without_a_safety_
     summary = result.summary
     assert summary["collision_events"] == 0 and summary["jackknife_events"] == 0
     assert all(hav["distance"] > 10 for hav in summary["havs"])
+
+
+def test_a_retired_field_loads_at_its_off_value_and_any_other_value_is_a_one_line_error():
+    # escape_distance (issue 9's experiment, removed): study folders written while it existed hold 0.0.
+    data = PHYSICAL.to_dict()
+    data["physical"]["escape_distance"] = 0.0
+    assert ControllerParams.from_dict(data) == PHYSICAL
+    data["physical"]["escape_distance"] = 4.0
+    with pytest.raises(ValueError, match=r"ControllerParams.physical.escape_distance was removed; only its off "
+                                         r"value 0.0 still loads, got 4.0") as error:
+        ControllerParams.from_dict(data)
+    assert "\n" not in str(error.value)
