@@ -20,7 +20,7 @@ test: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/pytest
 
-# The same tests on the numpy reference alone (no compiled kernels; pj_core.kernels).
+# The same tests on the numpy reference alone (no compiled kernels; pj_kernels).
 test-numpy: $(STAMP)
 	PJ_KERNELS=numpy $(VENV)/bin/pytest
 

@@ -10,8 +10,8 @@ simulator ran at 1.95x real time; issue 2 asked for at least 100x with 10 HAVs, 
 
 Both control paths are timed side by side in one process, interleaved (numpy, compiled, numpy, ...) so
 that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The
-compiled path (pj_core.kernels, numba) is selected with PJ_KERNELS per run. Its first call compiles the
-kernels, or loads them from numba's cache: that time is printed apart and not in the figures. The
+compiled path (pj_kernels, numba, installed into pj_core) is selected with PJ_KERNELS per run. Its first
+call compiles the kernels, or loads them from numba's cache: that time is printed apart and not in the figures. The
 machine's load average is printed with the table. Each run is timed in wall seconds and in this process's
 CPU seconds: on a loaded machine the wall figure includes the time spent waiting for a core, the CPU
 figure is what one core costs. OPENBLAS_NUM_THREADS defaults to 1 here (one core). `--profile` adds
@@ -30,13 +30,15 @@ import time
 
 import numpy as np
 
-from pj_core import kernels
+import pj_kernels
+from pj_core import acceleration
 from pj_core.params import ControllerParams
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
 from pj_core.scenario_random import place_fleet
 from pj_core.twin import Twin
 from pj_core.vehicle import HAVGeometry
+from pj_kernels import kernels, plugin
 
 EIGHT_TRAILERS = HAVGeometry((6.0,) + (5.0,) * 8)
 
@@ -58,7 +60,7 @@ def measure(n: int, steps: int) -> dict:
 
 def use_path(path: str) -> None:
     """Select the control path of the twins built from now on (PJ_KERNELS, read when one is built)."""
-    os.environ[kernels.ENVIRONMENT] = path
+    os.environ[acceleration.ENVIRONMENT] = path
 
 
 def first_call(path: str) -> float:
@@ -87,13 +89,13 @@ def split(n: int, steps: int, path: str) -> dict[str, float]:
         patches = [(controller.PreventJack, "decide", "controller.decide (all)"),
                    (kernels, "follow", "  kernels.follow"),
                    (controller, "plan", "  Dubins planning"),
-                   (kernels, "sample_path", "  kernels.sample_path"),
+                   (plugin, "sample_path", "  kernels.sample_path"),
                    (kernels, "maps", "  kernels.maps"),
                    (context_map.Upsampler, "__call__", "  upsampling (numpy matmul)"),
                    (kernels, "select", "  kernels.select"),
-                   (kernels, "step", "kernels.step (eq. 1-2)"),
+                   (plugin, "step", "kernels.step (eq. 1-2)"),
                    (run.RunMonitor, "judge", "judging (safety, arrival)"),
-                   (kernels, "judge", "  kernels.judge"),
+                   (plugin, "judge", "  kernels.judge"),
                    (run.RunMonitor, "record", "trace")]
     originals = []
     for owner, name, label in patches:
@@ -130,6 +132,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3, help="runs per size and path; the median is shown")
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
+    pj_kernels.install()
     sizes = [int(s) for s in args.sizes.split(",")]
     paths = [p.strip() for p in args.paths.split(",")]
     for path in paths:

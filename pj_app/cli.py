@@ -16,6 +16,8 @@ import importlib
 import os
 import sys
 
+import pj_kernels
+
 COMMANDS = ("twin", "mjcf", "identify", "view", "compare", "sweep", "swept_path", "study", "report")
 """Subcommand modules, in the order `pj --help` lists them."""
 
@@ -44,6 +46,7 @@ def version() -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    pj_kernels.install()  # the compiled kernels into pj_core's seam (PJ_KERNELS still picks the path)
     try:
         code = int(args.run(args) or 0)
         sys.stdout.flush()

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pj_core import budget, compiled, kinematics
+from pj_core import acceleration, budget, kinematics
 from pj_core.behaviors.braking import braking_rollout, braking_sweeps, clearance_danger, swept_gaps
 from pj_core.behaviors.collision import collision_danger
 from pj_core.behaviors.evade import evade_interest, separation_penalty
@@ -147,8 +147,9 @@ class PreventJack:
         curvature = np.tan(self.grid.steerings)[None, :] / self.lengths[:, :1]
         self.local_rollouts = kinematics.arc_samples(np.zeros(2), 0.0, curvature, distances)
         self._set_limits(limits)
-        self.compiled = compiled.CompiledDecide(self) if compiled.applies(self.params) else None
-        """The compiled control step (pj_core.compiled, PJ_KERNELS), None = numpy only."""
+        kernels = acceleration.kernels()
+        self.compiled = kernels.compiled_decide(self) if kernels is not None else None
+        """The compiled control step (pj_kernels.compiled, PJ_KERNELS), None = numpy only."""
         self.reset()
 
     def _set_limits(self, limits: Sequence[VehicleLimits] | None) -> None:
@@ -259,7 +260,7 @@ class PreventJack:
     # -- the whole step -----------------------------------------------------------------------------
     def decide(self, obs: Observation, with_maps: bool = False) -> Decision:
         """The action every active HAV executes next (Algorithm 1 with the re-check of SPEC 4)."""
-        if self.compiled is not None:  # the same step on compiled kernels (pj_core.compiled)
+        if self.compiled is not None:  # the same step on compiled kernels (pj_kernels.compiled)
             if not with_maps:
                 return Decision(**self.compiled.decide(obs))
             self.compiled.hand_over()

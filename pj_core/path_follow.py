@@ -123,7 +123,7 @@ class PathFollower:
         self._nearest_xy = (float(samples[0, 0]), float(samples[0, 1]))
 
     # The samples as complex numbers (one subtraction, one abs) and as lists for the scalar steps: made on
-    # the first `update`, not for a follower that only the compiled path reads (pj_core.compiled).
+    # the first `update`, not for a follower that only the compiled path reads (pj_kernels.compiled).
     @cached_property
     def _xy(self):
         return self.samples[:, 0] + 1j * self.samples[:, 1]

@@ -50,7 +50,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from pj_core import kernels
+from pj_core import acceleration
 from pj_core.controller import Decision, Observation, PreventJack
 from pj_core.params import ControllerParams, GridParams, VehicleLimits
 from pj_core.vehicle import HAVGeometry
@@ -294,7 +294,8 @@ def checked_decision(controller, observation: Observation, step: int, limits: Gr
     else:
         decision = controller.decide(observation)
     n = len(observation.active)
-    if (type(decision) is Decision and kernels.enabled()
+    kernels = acceleration.kernels()
+    if (type(decision) is Decision and kernels is not None
             and kernels.commands_within(decision.speed, decision.steering, n, limits.v_max + LIMIT_TOLERANCE,
                                         limits.phi_max + LIMIT_TOLERANCE, LIMIT_TOLERANCE)):
         return decision  # the checks below in one compiled pass; any failure is named by them

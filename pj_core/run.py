@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from pj_core import budget, kernels, metrics
+from pj_core import acceleration, budget, metrics
 from pj_core.checks import is_finite_number, require
 from pj_core.controller import Decision, Observation
 from pj_core.params import ControllerParams
@@ -137,8 +137,8 @@ class RunMonitor:
         self.final_state: FleetState | None = None
         """The state `result` was given: the run's last state (the environments' last observation)."""
         self.outcome = "livelock"
-        self.compiled = kernels.enabled()
-        """Judge the state with the compiled kernel (the same tests; PJ_KERNELS)."""
+        self.kernels = acceleration.kernels()
+        """The compiled kernels that judge the state (the same tests), None = numpy (PJ_KERNELS)."""
         self._pairs: np.ndarray | None = None
         self._events: np.ndarray | None = None
         self.started = time.perf_counter()
@@ -182,7 +182,7 @@ class RunMonitor:
 
     def judge(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
         """Book the step that led to `state` (driven: (H,) distance [m] each HAV covered in it)."""
-        if self.compiled:
+        if self.kernels is not None:
             return self._judge_compiled(step, state, decision, driven)
         dt, limit, world = self.params.dt, self.params.jackknife.limit, self.world
         self.steps = step
@@ -210,13 +210,13 @@ class RunMonitor:
         return self._next_goal_or_end(decision, bool((np.asarray(driven) > STANDSTILL_DISTANCE).any()))
 
     def _judge_compiled(self, step: int, state: FleetState, decision: Decision, driven) -> str | None:
-        """`judge` with its arithmetic in one compiled kernel (pj_core.kernels.judge): the same bookings."""
+        """`judge` with its arithmetic in one compiled kernel (pj_kernels.kernels.judge): the same bookings."""
         world, n = self.world, len(self.arrived)
         self.steps = step
         if self._pairs is None:
             self._pairs = np.empty((n * (n - 1) // 2, 2), dtype=np.int64)
             self._events = np.empty((2, n), dtype=np.int64)
-        onsets, n_pairs, arrivals, moved, all_arrived = kernels.judge(
+        onsets, n_pairs, arrivals, moved, all_arrived = self.kernels.judge(
             state.rear_axle, state.headings, state.valid, self.radii, self.goals, self.stage,
             self.params.jackknife.limit, world.is_torus, float(world.size) if world.is_torus else 1.0,
             self.run_params.arrival_distance, self.run_params.arrival_heading, np.asarray(driven, dtype=float),

@@ -8,7 +8,7 @@ the physics scene uses.
 
 from __future__ import annotations
 
-from pj_core import kernels, kinematics
+from pj_core import acceleration, kinematics
 from pj_core.params import ControllerParams
 from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
@@ -29,8 +29,8 @@ class Twin:
         self.run_params = run or RunParams()
         self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
                                                                   scenario.world, self.params))
-        self.compiled = kernels.enabled()
-        """Step eq. 1-2 with the compiled kernel (the same arithmetic, in place) instead of numpy (PJ_KERNELS)."""
+        self.kernels = acceleration.kernels()
+        """The compiled kernels that step eq. 1-2 (the same arithmetic, in place), None = numpy (PJ_KERNELS)."""
 
     def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:
         """Simulate until success, deadlock or the step cap.
@@ -53,8 +53,8 @@ class Twin:
             if on_step is not None:
                 on_step(step, decision)
             monitor.record(step, state, decision, self.controller)
-            if self.compiled:
-                kernels.step(state.rear_axle, state.headings, state.lengths, decision.speed, decision.steering, dt)
+            if self.kernels is not None:
+                self.kernels.step(state.rear_axle, state.headings, state.lengths, decision.speed, decision.steering, dt)
             else:
                 state.rear_axle, state.headings = kinematics.step(state.rear_axle, state.headings, state.lengths,
                                                                   decision.speed, decision.steering, dt)

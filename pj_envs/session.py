@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+import pj_kernels
 from pj_core.controller import Observation
 from pj_core.params import ControllerParams, load_preset
 from pj_core.protocol import Command, command_decision
@@ -51,6 +52,7 @@ class EnvironmentAgent:
 def make_simulator(simulator: str, scenario: Scenario, params: ControllerParams, run: RunParams,
                    physics: PhysicsParams):
     """The named simulator for `scenario`, driven by an `EnvironmentAgent`; ValueError naming a wrong name."""
+    pj_kernels.install()  # the compiled twin step and judge, as the `pj` command runs them
     if simulator == "twin":
         from pj_core.twin import Twin
 

@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+import pj_kernels
 from pj_core import divergence
 from pj_core.params import ControllerParams
 from pj_core.protocol import ControllerSpec
@@ -289,6 +290,7 @@ def simulate(simulator: str, scenario: Scenario, params: ControllerParams, run: 
     """One simulator's run of `scenario`: (result, error), error being why a physics run stopped early
     (PhysicsDiverged; the result is then the part before it) or None. A top-level function, so that an
     Executor can run it in another process (`compare` for the arguments)."""
+    pj_kernels.install()  # also in a worker process
     if simulator == "twin":
         return Twin(scenario, params, run, controller=controller).run(context_hav=context_hav, on_step=on_step), None
     if simulator == "actuated":
@@ -332,6 +334,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     compared up to where it stopped; `errors["physics"]` says why and its outcome is "error".
     on_step(simulator, k, decision): called after every control step's decision; progress(simulator): a
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
+    The compiled kernels are installed first (`pj_kernels.install()`; PJ_KERNELS picks the path).
     controller: None = PreventJack with `params`, or a controller by import path (`pj_core.protocol`), the same
     in every simulator.
     on_scene(scene): called with the `PhysicsScene` before it runs (a video attaches to its model and data).
@@ -342,6 +345,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     a process pool runs them side by side (the same results bit for bit; on_step, progress and on_scene
     need None).
     """
+    pj_kernels.install()  # the measures' Fréchet distance; `simulate` installs them where the runs go
     return next(compare_settings(scenario, params, run, [physics or PhysicsParams()], context_hav=context_hav,
                                  twin=twin, on_step=on_step, simulators=simulators, progress=progress,
                                  controller=controller, on_scene=on_scene, specs=specs, executor=executor))

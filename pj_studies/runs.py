@@ -29,6 +29,8 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Any
 
+import pj_kernels
+
 
 def format_density(density: float) -> str:
     """ρ as it appears in a cell name: two decimals when that is exact (0.10), else repr (0.125)."""
@@ -91,6 +93,7 @@ def execute_task(task: RunTask) -> dict[str, Any]:
     from pj_core.scenario_random import random_scenario
     from pj_core.twin import Twin
 
+    pj_kernels.install()  # a pool or Dask worker runs the compiled kernels as the `pj` command does
     started = time.perf_counter()
     try:
         scenario = random_scenario(task.n_havs, task.density, world=task.world, seed=task.seed,

@@ -43,6 +43,7 @@ from typing import Any
 
 import pyarrow as pa
 
+import pj_kernels
 from pj_mujoco.vehicle_spec import WHEEL_SHAPES
 from pj_studies.runs import error_row, format_density, make_run_id
 from pj_studies.store import OUTCOMES
@@ -258,6 +259,7 @@ def _none_if_nan(value) -> float | None:
 def execute_validation(task: ValidationTask) -> dict[str, Any]:
     """Run `task` in the ideal twin, the actuated twin and MuJoCo and return its row; an exception becomes an
     "error" row (a physics model that blows up is not an exception: outcome "diverged")."""
+    pj_kernels.install()  # a pool or Dask worker runs the compiled kernels as the `pj` command does
     started = time.perf_counter()
     try:
         from pj_core.params import ControllerParams

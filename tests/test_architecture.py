@@ -1,6 +1,7 @@
 """The layers of ARCHITECTURE.md, checked on the code: imports go one way, downwards, and nothing goes in circles.
 
-    pj_core     numpy / scipy only; no other pj package
+    pj_core     numpy / scipy only; no other pj package (compiled kernels plug in at its seam, pj_core.acceleration)
+    pj_kernels  pj_core, numpy and numba: the compiled kernels; never MuJoCo or a layer above
     pj_mujoco   pj_core and MuJoCo; never pj_studies or the application
     pj_studies  pj_core (pj_mujoco where a study runs physics); never pj_envs or the application
     pj_envs     pj_core, pj_mujoco, gymnasium, pettingzoo; never pj_studies or the application
@@ -20,14 +21,16 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-PACKAGES = ("pj_core", "pj_mujoco", "pj_studies", "pj_envs", "pj_app")
+PACKAGES = ("pj_core", "pj_kernels", "pj_mujoco", "pj_studies", "pj_envs", "pj_app")
 
 ENVIRONMENTS = {"gymnasium", "pettingzoo"}
 """The optional `envs` extra: only pj_envs (and the application) may import it."""
 
 FORBIDDEN = {
-    "pj_core": {"mujoco", "rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib", "pj_mujoco", "pj_studies",
-                "pj_envs", "pj_app"} | ENVIRONMENTS,
+    "pj_core": {"numba", "llvmlite", "mujoco", "rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib",
+                "pj_kernels", "pj_mujoco", "pj_studies", "pj_envs", "pj_app"} | ENVIRONMENTS,
+    "pj_kernels": {"mujoco", "rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib", "scipy", "pj_mujoco",
+                   "pj_studies", "pj_envs", "pj_app"} | ENVIRONMENTS,
     "pj_mujoco": {"rerun", "pj_studies", "pj_envs", "pj_app"} | ENVIRONMENTS,
     "pj_studies": {"rerun", "pj_envs", "pj_app"} | ENVIRONMENTS,
     "pj_envs": {"rerun", "pandas", "pyarrow", "tqdm", "dask", "matplotlib", "pj_studies", "pj_app"},

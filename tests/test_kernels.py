@@ -1,10 +1,11 @@
-"""The compiled kernels (pj_core.kernels, numba) against the numpy reference they replace (issue 11).
+"""The compiled kernels (pj_kernels, numba) against the numpy reference they replace (issue 11).
 
 The numpy path is the reference: on pinned scenarios a compiled run must end the same way, take the same
 decisions (every field of every step's `Decision`, bit for bit) and drive the same positions (within
 1e-9 m; the kernels do the reference's arithmetic in its order, so in practice they are equal). Each
 run picks its path with PJ_KERNELS; the suite also runs as a whole with PJ_KERNELS=numpy
-(`make test-numpy`), and without numba installed every kernel user falls back to numpy.
+(`make test-numpy`), and without numba installed every kernel user falls back to numpy. The suite installs
+the kernels into pj_core's seam (tests/conftest.py); pj_core alone never imports them (test_architecture.py).
 """
 
 import math
@@ -12,8 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from pj_core import compiled, kernels
+from pj_core import acceleration
 from pj_core.controller import Decision, PreventJack
+from pj_core.divergence import discrete_frechet
 from pj_core.dubins import plan
 from pj_core.params import ControllerParams, load_preset
 from pj_core.run import RunParams
@@ -22,8 +24,9 @@ from pj_core.scenario_random import random_scenario
 from pj_core.twin import Twin
 from pj_core.vehicle import HAVGeometry
 from pj_core.world import World
+from pj_kernels import compiled, kernels, plugin
 
-needs_numba = pytest.mark.skipif(kernels.numba is None, reason="numba is not installed: only the numpy path runs")
+needs_numba = pytest.mark.skipif(plugin.numba is None, reason="numba is not installed: only the numpy path runs")
 
 POSITION_TOLERANCE = 1e-9
 """[m] The issue's bound on compiled against numpy positions."""
@@ -58,7 +61,7 @@ PINNED = {
 
 def run_on(path: str, monkeypatch, make_scenario, preset, steps, context_hav=None):
     """One twin run on `path` (PJ_KERNELS), with every step's decision."""
-    monkeypatch.setenv(kernels.ENVIRONMENT, path)
+    monkeypatch.setenv(acceleration.ENVIRONMENT, path)
     params = load_preset(preset) if preset else ControllerParams()
     twin = Twin(make_scenario(), params, RunParams(max_steps=steps))
     decisions: list[Decision] = []
@@ -119,7 +122,7 @@ def test_a_run_that_alternates_compiled_and_numpy_steps_is_the_numpy_run(monkeyp
     # The followers' search state goes from the compiled arrays to the PathFollower objects and back.
     make_scenario, _, steps = PINNED["torus, 8 HAVs"]
     reference = run_on("numpy", monkeypatch, make_scenario, None, steps)
-    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
     twin = Twin(make_scenario(), run=RunParams(max_steps=steps))
     decide, count = twin.controller.decide, []
 
@@ -135,32 +138,46 @@ def test_a_run_that_alternates_compiled_and_numpy_steps_is_the_numpy_run(monkeyp
 
 @needs_numba
 def test_the_physical_controller_runs_the_numpy_step(monkeypatch):
-    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
     controller = PreventJack([HAVGeometry((4.0, 5.0))], load_preset("physical"))
     assert controller.compiled is None
     assert PreventJack([HAVGeometry((4.0, 5.0))]).compiled is not None
 
 
 def test_pj_kernels_numpy_turns_every_kernel_off(monkeypatch):
-    monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
     twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
-    assert not kernels.enabled() and twin.controller.compiled is None and not twin.compiled
+    assert acceleration.kernels() is None and twin.controller.compiled is None and twin.kernels is None
     assert twin.run().summary["steps"] == 20
 
 
-def test_without_numba_the_numpy_path_runs(monkeypatch):
-    monkeypatch.setattr(kernels, "numba", None)
-    monkeypatch.setenv(kernels.ENVIRONMENT, "auto")
+def test_pj_core_alone_runs_numpy_and_compiled_without_kernels_is_a_one_line_error(monkeypatch):
+    monkeypatch.setattr(acceleration, "_installed", None)  # as a script that never calls pj_kernels.install()
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "auto")
     twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
-    assert twin.controller.compiled is None and not twin.compiled
+    assert twin.controller.compiled is None and twin.kernels is None
     assert twin.run().summary["steps"] == 20
-    monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
-    with pytest.raises(ValueError, match="PJ_KERNELS=compiled needs numba"):
-        kernels.mode()
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+    with pytest.raises(ValueError, match=r"PJ_KERNELS=compiled, but no compiled kernels are installed: call "
+                                         r"pj_kernels.install\(\) first"):
+        Twin(random_scenario(1, 0.12, seed=1))
+
+
+def test_without_numba_install_leaves_the_numpy_path(monkeypatch):
+    monkeypatch.setattr(acceleration, "_installed", None)
+    monkeypatch.setattr(plugin, "numba", None)
+    assert plugin.install() is False and acceleration.kernels() is None
+
+
+@needs_numba
+def test_install_puts_the_plugin_into_pj_cores_seam(monkeypatch):
+    monkeypatch.setattr(acceleration, "_installed", None)
+    assert plugin.install() is True and acceleration.kernels() is plugin
+    assert plugin.install() is True and acceleration.kernels() is plugin  # again: the same
 
 
 def test_a_bad_pj_kernels_value_is_a_one_line_error(monkeypatch):
-    monkeypatch.setenv(kernels.ENVIRONMENT, "fast")
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "fast")
     with pytest.raises(ValueError, match=r"PJ_KERNELS must be one of \('auto', 'compiled', 'numpy'\); got 'fast'"):
         Twin(random_scenario(1, 0.12, seed=1))
 
@@ -179,9 +196,9 @@ def test_compiled_path_samples_are_the_numpy_samples(monkeypatch):
     for start, goal in (((0.0, 0.0, 0.0), (30.0, 5.0, 1.0)), ((1.0, 2.0, 3.0), (1.5, 2.5, -3.0)),
                         ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((5.0, -3.0, 0.2), (-40.0, 12.0, 2.5))):
         path = plan(start, goal, 7.3)
-        monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
         reference = path.sample(0.1)
-        monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
         np.testing.assert_array_equal(path.sample(0.1), reference)
 
 
@@ -195,10 +212,30 @@ def test_the_compiled_planner_gives_the_numpy_planners_paths(monkeypatch):
         far = (*rng.uniform(-200, 200, 2), rng.uniform(-7, 7))
         goal = start if trial % 40 == 0 else near if trial % 3 == 0 else far
         radius = rng.uniform(2, 40)
-        monkeypatch.setenv(kernels.ENVIRONMENT, "numpy")
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
         reference = plan(start, goal, radius)
-        monkeypatch.setenv(kernels.ENVIRONMENT, "compiled")
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
         assert plan(start, goal, radius) == reference
     for _ in range(2000):
         x, y = rng.standard_normal(2) * 10.0 ** rng.uniform(-8, 8, 2)
         assert kernels._python_hypot(x, y) == math.hypot(x, y)
+
+
+
+@needs_numba
+def test_the_compiled_frechet_distance_is_the_numpy_one(monkeypatch):
+    # Random walks of unequal lengths, one point against many, equal paths, and far-apart ones.
+    rng = np.random.default_rng(11)
+    cases = [(np.cumsum(rng.normal(size=(m, 2)), axis=0), np.cumsum(rng.normal(size=(n, 2)), axis=0))
+             for m, n in ((1, 1), (1, 40), (40, 1), (57, 203), (300, 299), (500, 80))]
+    same = np.cumsum(rng.normal(size=(100, 2)), axis=0)
+    cases += [(same, same.copy()), (same, same + 1e6), (np.column_stack([same, same[:, :1]]), same)]
+    for a, b in cases:
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
+        reference = discrete_frechet(a, b)
+        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+        assert discrete_frechet(a, b) == reference
+    a, b = cases[3]
+    b = b.copy()
+    b[5, 0] = np.nan  # not finite: the numpy reference runs, NaN in, NaN out
+    assert math.isnan(discrete_frechet(a, b))

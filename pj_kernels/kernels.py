@@ -1,4 +1,4 @@
-"""Compiled kernels for the paper's baseline controller and the kinematic twin (numba, issue 11).
+"""Compiled kernels for the paper's baseline controller, the kinematic twin and the divergence measure (numba).
 
 The numpy code (`controller.py`, `behaviors/`, `kinematics.py`, `path_follow.py`, `run.py`) is the
 reference. Here the same arithmetic runs as loops compiled by numba (`njit(cache=True)`: compiled once,
@@ -11,6 +11,7 @@ small numpy calls:
     select        Algorithm 1's argmax, the danger re-check, the fallback grid action
     step          one exact step of eq. 1-2 (kinematics.step)
     judge         jackknife state, footprint overlaps, arrival (RunMonitor.judge)
+    discrete_frechet   the discrete Fréchet distance (pj_core.divergence.discrete_frechet)
 
 Bit for bit: every kernel does the reference's floating-point operations in the reference's order, so
 that a compiled run gives the same decisions and the same positions as a numpy run. numba does not
@@ -21,16 +22,15 @@ and the upsampling matmul (BLAS). One more is mimicked: numpy's SIMD |z| of a co
 follower's nearest-sample search), `larger · sqrt(fma(ratio, ratio, 1))`; `cabs_variant()` finds which
 form this numpy uses on this machine. Sums over the fleet use numpy's pairwise summation (`_pairwise`).
 
-Which path runs: the environment variable PJ_KERNELS, read when a controller or twin is built:
-"auto" (default: compiled when numba is installed), "compiled" (an error without numba), "numpy".
-The compiled path covers the paper's controller (`ControllerParams.physical` None) without context maps
-(`decide(with_maps=False)`); everything else runs the numpy code.
+Which path runs is pj_core's choice (`pj_core.acceleration`, PJ_KERNELS: auto, compiled, numpy); this module only
+supplies the kernels (`pj_kernels.plugin`). The compiled control step covers the paper's controller
+(`ControllerParams.physical` None) without context maps (`decide(with_maps=False)`); everything else runs the
+numpy code.
 """
 
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -38,27 +38,6 @@ try:
     import numba
 except ImportError:  # the numpy path works without it
     numba = None
-
-ENVIRONMENT = "PJ_KERNELS"
-"""Environment variable that picks the path: "auto" (default), "compiled" or "numpy"."""
-
-MODES = ("auto", "compiled", "numpy")
-
-
-def mode() -> str:
-    """The requested path, from PJ_KERNELS; a bad value is a one-line error."""
-    value = os.environ.get(ENVIRONMENT, "auto").strip().lower() or "auto"
-    if value not in MODES:
-        raise ValueError(f"{ENVIRONMENT} must be one of {MODES}; got {os.environ.get(ENVIRONMENT)!r}")
-    if value == "compiled" and numba is None:
-        raise ValueError(f"{ENVIRONMENT}=compiled needs numba (pip install numba); it is not installed")
-    return value
-
-
-def enabled() -> bool:
-    """True when the compiled kernels run (PJ_KERNELS and whether numba is installed)."""
-    return mode() != "numpy" and numba is not None
-
 
 if numba is not None:
     from llvmlite import ir
@@ -79,7 +58,7 @@ if numba is not None:
             return builder.call(function, args)
 
         return signature, codegen
-else:  # never called: enabled() is False
+else:  # never installed without numba (plugin.install); plain Python for tests that import it
     def _jit(function):
         return function
 
@@ -856,3 +835,28 @@ def _cabs_many(re, im, variant):
     for i in range(re.shape[0]):
         out[i] = _cabs(re[i], im[i], variant)
     return out
+
+
+@_jit
+def discrete_frechet(a, b):
+    """pj_core.divergence.discrete_frechet on (M, 2) and (N, 2) float arrays, row by row in O(N) memory: the same
+    distances (hypot, as numpy's) and the same max / min, so the same value bit for bit."""
+    m, n = a.shape[0], b.shape[0]
+    previous = np.empty(n)
+    current = np.empty(n)
+    for i in range(m):
+        for j in range(n):
+            d = math.hypot(a[i, 0] - b[j, 0], a[i, 1] - b[j, 1])
+            if i == 0 and j == 0:
+                current[j] = d
+                continue
+            best = _INF
+            if i > 0:
+                best = min(best, previous[j])
+            if j > 0:
+                best = min(best, current[j - 1])
+            if i > 0 and j > 0:
+                best = min(best, previous[j - 1])
+            current[j] = max(d, best)
+        previous, current = current, previous
+    return previous[n - 1]

@@ -1,4 +1,4 @@
-"""PreventJack.decide on the compiled kernels (`pj_core.kernels`), for the paper's controller (issue 11).
+"""PreventJack.decide on the compiled kernels (`pj_kernels.kernels`), for the paper's controller (issue 11).
 
 `CompiledDecide` holds the fleet's path-follower state as arrays (every HAV's path samples in one
 buffer, its segments, its last nearest sample) and runs a control step as four kernel calls and two
@@ -22,7 +22,7 @@ import functools
 
 import numpy as np
 
-from pj_core import kernels
+from pj_kernels import kernels
 
 
 @functools.cache
@@ -32,9 +32,9 @@ def cabs_variant() -> int:
 
 
 def applies(params) -> bool:
-    """True when the compiled path can run this controller: kernels enabled, the paper's controller, and
-    numpy's complex |z| matched by one of the kernels' forms."""
-    return kernels.enabled() and params.physical is None and cabs_variant() >= 0
+    """True when the compiled path can run this controller: the paper's controller, and numpy's complex |z|
+    matched by one of the kernels' forms."""
+    return params.physical is None and cabs_variant() >= 0
 
 
 class CompiledDecide:
@@ -62,7 +62,7 @@ class CompiledDecide:
             params.goal.replan_deviation, params.goal.cross_track_gain / params.grid.v_max, cabs_variant(),
             params.straighten.normalize)
         self.config = config
-        """The kernels' scalar parameters (positions named in pj_core.kernels)."""
+        """The kernels' scalar parameters (positions named in pj_kernels.kernels)."""
         self.paths = np.zeros((n, kernels.PATH_WIDTH))
         self.state = np.zeros((n, 4), dtype=np.int64)
         self.nearest = np.zeros((n, 2))
