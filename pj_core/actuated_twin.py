@@ -28,7 +28,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pj_core import kinematics
+from pj_core import acceleration, kinematics
 from pj_core.actuation import ActuatorModel, CommandShaper, ServoLag
 from pj_core.checks import require_positive
 from pj_core.params import ControllerParams, VehicleLimits
@@ -92,6 +92,8 @@ class ActuatedTwin:
                              f"sampling period {1 / sample_rate} s")
         self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
                                                                   scenario.world, self.params, limits))
+        self.kernels = acceleration.kernels()
+        """The compiled kernels that step eq. 1-2 per substep (the same arithmetic, in place), None = numpy."""
 
     def _actuator_state(self) -> _Actuators:
         return _Actuators(self.actuators, self.params.grid.phi_max, self.substep)
@@ -106,8 +108,11 @@ class ActuatedTwin:
         driven = np.zeros(len(truth.rear_axle))
         for k in range(self.substeps):
             speed, steering = actuators.step(v_ref, phi_ref, self.substep)
-            truth.rear_axle, truth.headings = kinematics.step(truth.rear_axle, truth.headings, truth.lengths,
-                                                              speed, steering, self.substep)
+            if self.kernels is not None:
+                self.kernels.step(truth.rear_axle, truth.headings, truth.lengths, speed, steering, self.substep)
+            else:
+                truth.rear_axle, truth.headings = kinematics.step(truth.rear_axle, truth.headings, truth.lengths,
+                                                                  speed, steering, self.substep)
             driven += speed * self.substep
             if sensed is not None and (substeps_done + k + 1) % self.sample_every == 0:
                 sensed.rear_axle, sensed.headings = truth.rear_axle.copy(), truth.headings.copy()

@@ -239,3 +239,24 @@ def test_the_compiled_frechet_distance_is_the_numpy_one(monkeypatch):
     b = b.copy()
     b[5, 0] = np.nan  # not finite: the numpy reference runs, NaN in, NaN out
     assert math.isnan(discrete_frechet(a, b))
+
+
+@needs_numba
+@pytest.mark.parametrize("preset", ["baggage-tractor", "physical"])
+def test_the_actuated_twin_on_the_compiled_step_is_its_numpy_run(monkeypatch, preset):
+    # Its substeps (eq. 1-2 at the physics timestep) go through kernels.step; both controllers, 300 steps.
+    from pj_core.actuated_twin import ActuatedTwin
+    from pj_core.actuation import ActuatorModel
+
+    scenario = random_scenario(3, 0.12, seed=4, world="plane")
+    params = load_preset(preset)
+    runs = {}
+    for path in ("numpy", "compiled"):
+        monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+        twin = ActuatedTwin(scenario, params, RunParams(max_steps=300), actuators=ActuatorModel(), substep=0.01,
+                            sample_rate=50.0)
+        assert (twin.kernels is None) == (path == "numpy")
+        runs[path] = twin.run()
+    assert runs["compiled"].outcome == runs["numpy"].outcome
+    for column in runs["numpy"].trace:
+        np.testing.assert_array_equal(runs["compiled"].trace[column], runs["numpy"].trace[column], err_msg=column)
