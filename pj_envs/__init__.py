@@ -13,9 +13,9 @@ on gym.make. The exported names (`from pj_envs import BaggageFleetEnv`) are impo
 package of the project; a name is never a module's name.
 """
 
-import importlib
-
 import gymnasium
+
+from pj_core.exports import lazy_exports
 
 gymnasium.register(id="pj/BaggageTrain-v0", entry_point="pj_envs.train:BaggageTrainEnv")
 
@@ -26,18 +26,4 @@ _EXPORTS = {
 }
 """Exported name -> "module" or "module:attribute" of this package."""
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str):
-    """Import an exported name's module on first use (PEP 562) and keep the name here."""
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    module, _, attribute = _EXPORTS[name].partition(":")
-    value = getattr(importlib.import_module(module), attribute or name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_EXPORTS})
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

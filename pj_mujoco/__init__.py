@@ -6,13 +6,12 @@
 Exported names (`from pj_mujoco import PhysicsScene, compare_simulators`) are imported on first use, so that
 importing one module of the package (the `pj` command reads `pj_mujoco.params` to build its options) does not
 import the rest (MuJoCo reads MUJOCO_GL when it is imported, and `pj view --png` sets it first). A name is never
-a module's name (pj_mujoco.compare stays the module). ARCHITECTURE.md: an __init__ imports only from its own
-package.
-"""
+a module's name (pj_mujoco.compare stays the module). ARCHITECTURE.md: an __init__ imports nothing of the
+project but pj_core.exports (lazy_exports)."""
 
 from __future__ import annotations
 
-import importlib
+from pj_core.exports import lazy_exports
 
 _EXPORTS = {
     "PhysicsParams": "pj_mujoco.params",
@@ -31,18 +30,4 @@ _EXPORTS = {
 }
 """Exported name -> "module" or "module:attribute" of this package."""
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str):
-    """Import an exported name's module on first use (PEP 562) and keep the name here."""
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    module, _, attribute = _EXPORTS[name].partition(":")
-    value = getattr(importlib.import_module(module), attribute or name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_EXPORTS})
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -13,14 +13,13 @@
 pj_studies imports pj_core, numpy, pandas, pyarrow and tqdm; Dask only inside the Dask code path and
 matplotlib only when figures are drawn. It never imports the application (pj_app).
 
-Exported names (`from pj_studies import run_study, load_study`) are imported on first use, so that the
-`pj` command reading `pj_studies.studies` for its defaults does not import the rest. A name is never a
-module's name. ARCHITECTURE.md: an __init__ imports only from its own package.
-"""
+Exported names (`from pj_studies import run_study, load_study`) are imported on first use, so that the `pj`
+command reading `pj_studies.studies` for its defaults does not import the rest. A name is never a module's name.
+ARCHITECTURE.md: an __init__ imports nothing of the project but pj_core.exports (lazy_exports)."""
 
 from __future__ import annotations
 
-import importlib
+from pj_core.exports import lazy_exports
 
 _EXPORTS = {
     "swarm_design": "pj_studies.studies",
@@ -32,18 +31,4 @@ _EXPORTS = {
 }
 """Exported name -> "module" or "module:attribute" of this package."""
 
-__all__ = sorted(_EXPORTS)
-
-
-def __getattr__(name: str):
-    """Import an exported name's module on first use (PEP 562) and keep the name here."""
-    if name not in _EXPORTS:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    module, _, attribute = _EXPORTS[name].partition(":")
-    value = getattr(importlib.import_module(module), attribute or name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *_EXPORTS})
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -9,7 +9,8 @@
 
 Every import counts, also the ones inside functions: a circle broken by a late import is still a circle.
 A package's __init__ exports its public names (`from pj_core import Twin`), imported on first use from a table
-`_EXPORTS` of its own modules: it imports only from its own package, and no exported name hides a module.
+`_EXPORTS` of its own modules (pj_core.exports.lazy_exports): it imports nothing else of the project, and no
+exported name hides a module.
 """
 
 from __future__ import annotations
@@ -38,9 +39,12 @@ FORBIDDEN = {
 }
 """What each layer must never import (top-level package names)."""
 
-INIT_IMPORTS = {package: {"importlib"} for package in PACKAGES} | {"pj_envs": {"importlib", "gymnasium"}}
-"""What a package __init__ may import: importlib (its exports load on first use), and pj_envs gymnasium, to
-register pj/BaggageTrain-v0 (an entry point given as a string, so no module of the project loads with it)."""
+EXPORTS_HELPER = "pj_core.exports"
+"""The one module of another package a package __init__ may import: `lazy_exports` (standard library only)."""
+
+INIT_IMPORTS = {package: {"pj_core"} for package in PACKAGES} | {"pj_envs": {"pj_core", "gymnasium"}}
+"""What a package __init__ may import: pj_core.exports (its exports load on first use), and pj_envs gymnasium,
+to register pj/BaggageTrain-v0 (an entry point given as a string, so no module of the project loads with it)."""
 
 
 def module_name(path: Path) -> str:
@@ -76,15 +80,19 @@ def test_a_layer_imports_nothing_above_it(package):
 
 @pytest.mark.parametrize("package", PACKAGES)
 def test_a_package_init_imports_only_importlib_and_the_environments_registration(package):
-    imports = {name.split(".")[0] for name in imports_of(REPO / package / "__init__.py")} - {"__future__"}
+    found = imports_of(REPO / package / "__init__.py")
+    imports = {name.split(".")[0] for name in found} - {"__future__"}
     assert imports <= INIT_IMPORTS.get(package, set()), f"{package}/__init__.py imports {sorted(imports)}"
+    project = {name for name in found if name.split(".")[0] in PACKAGES}
+    assert project <= {EXPORTS_HELPER, f"{EXPORTS_HELPER}.lazy_exports"} | {m for m in project
+                                                                            if m.startswith(package + ".")}, project
 
 
 def test_no_modules_of_the_project_import_each_other_in_a_circle():
     modules = project_modules()
     graph = {name: {m for m in imports_of(path) if m in modules and m != name} for name, path in modules.items()}
     # a package's __init__ hands on only its own package's names (test_a_package_exports_only_its_own_names)
-    assert all(m.startswith(p + ".") for p in PACKAGES if p in graph for m in graph[p])
+    assert all(m.startswith(p + ".") or m == EXPORTS_HELPER for p in PACKAGES if p in graph for m in graph[p])
     state: dict[str, int] = {}
     stack: list[str] = []
 
@@ -119,7 +127,7 @@ def test_a_package_exports_only_its_own_names_and_none_hides_a_module(package):
     exports = exports_of(package)
     assert exports, f"{package}/__init__.py exports nothing"
     init = REPO / package / "__init__.py"
-    project = [m for m in imports_of(init) if m.split(".")[0] in PACKAGES]
+    project = [m for m in imports_of(init) if m.split(".")[0] in PACKAGES and not m.startswith(EXPORTS_HELPER)]
     assert all(m.startswith(package + ".") for m in project), project
     submodules = {p.stem for p in (REPO / package).glob("*.py")} | {p.name for p in (REPO / package).iterdir()
                                                                     if (p / "__init__.py").exists()}
