@@ -6,7 +6,8 @@
 Exported names (`from pj_app import load_scenario`) are imported on first use, so that importing one module of
 the package (the `pj` command reads `pj_app.commands` to build its options) does not import the rest. A name is
 never a module's name (pj_app.scenarios stays the module). ARCHITECTURE.md: an __init__ imports nothing of the
-project but pj_core.exports (lazy_exports)."""
+project but pj_core.exports (lazy_exports).
+"""
 
 from __future__ import annotations
 

@@ -3,7 +3,8 @@
 Exported names (`from pj_core import Twin, load_preset`) are imported on first use, so that importing one module
 of the package (the `pj` command reads `pj_core.run` to build its options) does not import the rest. A name is
 never a module's name (pj_core.twin stays the module). ARCHITECTURE.md: an __init__ imports nothing of the
-project but pj_core.exports (lazy_exports)."""
+project but pj_core.exports (lazy_exports).
+"""
 
 from __future__ import annotations
 

@@ -7,7 +7,8 @@ pj_core stays numpy / scipy only; this package plugs into its seam (`pj_core.acc
 
 `kernels` holds the numba functions, `compiled` the controller step on them (`CompiledDecide`), `plugin` what
 `install` hands to pj_core. ARCHITECTURE.md: an __init__ imports nothing of the project but pj_core.exports
-(lazy_exports)."""
+(lazy_exports).
+"""
 
 from __future__ import annotations
 

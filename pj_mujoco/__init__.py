@@ -7,7 +7,8 @@ Exported names (`from pj_mujoco import PhysicsScene, compare_simulators`) are im
 importing one module of the package (the `pj` command reads `pj_mujoco.params` to build its options) does not
 import the rest (MuJoCo reads MUJOCO_GL when it is imported, and `pj view --png` sets it first). A name is never
 a module's name (pj_mujoco.compare stays the module). ARCHITECTURE.md: an __init__ imports nothing of the
-project but pj_core.exports (lazy_exports)."""
+project but pj_core.exports (lazy_exports).
+"""
 
 from __future__ import annotations
 

@@ -15,7 +15,8 @@ matplotlib only when figures are drawn. It never imports the application (pj_app
 
 Exported names (`from pj_studies import run_study, load_study`) are imported on first use, so that the `pj`
 command reading `pj_studies.studies` for its defaults does not import the rest. A name is never a module's name.
-ARCHITECTURE.md: an __init__ imports nothing of the project but pj_core.exports (lazy_exports)."""
+ARCHITECTURE.md: an __init__ imports nothing of the project but pj_core.exports (lazy_exports).
+"""
 
 from __future__ import annotations
 
