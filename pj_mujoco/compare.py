@@ -10,8 +10,9 @@ kinematic model itself, twin–physics what a user of the paper's kinematic resu
 
 Per HAV and pair (A, B) (`per_pair`; `pj_core.divergence` explains each measure and its bias):
 
-    split_step                      first control step at which one run evades and the other not (−1: never);
-                                    before it both runs take the same decisions
+    split_step                      first control step at which the runs decide differently (`decision_split`:
+                                    one evades and the other not, one has arrived or is on another goal, or their
+                                    speed commands differ; −1: never); before it both take the same decisions
     mean_error_before_split_m,      time-aligned rear-axle distance up to the split: what the simulators
     max_error_before_split_m        themselves do differently while the controller does the same
     frechet_before_split_m          equal-arc Fréchet distance up to the split (shape alone: no start-up lag)
@@ -171,19 +172,40 @@ def _event_kinds(events: Sequence[dict[str, Any]], hav: int) -> list[tuple[str, 
 
 @dataclass(frozen=True)
 class _Track:
-    """One HAV in one run: path (K, 2), headings (K,), evading flags, arrivals, safety events."""
+    """One HAV in one run: path (K, 2), headings (K,), the discrete decisions per step (evading, arrived, goal
+    index, speed command v [m/s]), arrivals, safety events."""
 
     path: np.ndarray
     heading: np.ndarray
     evading: np.ndarray
+    arrived: np.ndarray
+    goal: np.ndarray
+    speed: np.ndarray
     arrivals: dict[int, int]
     events: list[dict[str, Any]]
 
 
 def _track(result: RunResult, hav: int) -> _Track:
     rows = _per_hav_trace(result.trace, hav)
-    return _Track(np.column_stack([rows["x"], rows["y"]]), rows["theta_0"], rows["evading"],
-                  _arrivals(result, hav), _safety_events(result, hav))
+    return _Track(np.column_stack([rows["x"], rows["y"]]), rows["theta_0"], rows["evading"], rows["arrived"],
+                  rows["goal"], rows["v"], _arrivals(result, hav), _safety_events(result, hav))
+
+
+SPEED_SPLIT = 1e-6
+"""[m/s] Speed commands further apart than this are different decisions (the grid's speeds are 1 m/s apart)."""
+
+
+def decision_split(a: _Track, b: _Track) -> int | None:
+    """First control step at which the two runs of one HAV decide differently, or None: one evades and the other
+    not, one has arrived (or is on another goal) and the other not, or the speed commands differ by more than
+    SPEED_SPLIT. The steering is left out: pure pursuit steers continuously on slightly different states."""
+    n = min(len(a.evading), len(b.evading)) - 1  # the last row is the final state, not a decision
+    if n <= 0:
+        return None
+    differs = ((a.evading[:n] != b.evading[:n]) | (a.arrived[:n] != b.arrived[:n]) | (a.goal[:n] != b.goal[:n])
+               | (np.abs(a.speed[:n] - b.speed[:n]) > SPEED_SPLIT))
+    first = np.flatnonzero(differs)
+    return int(first[0]) if len(first) else None
 
 
 @dataclass(frozen=True)
@@ -224,7 +246,7 @@ def measure_pair(scenario: Scenario, a: _RunView, b: _RunView, names: tuple[str,
         ta, tb = a.tracks[i], b.tracks[i]
         error = divergence.time_aligned_error(ta.path, tb.path)
         heading = divergence.heading_error(ta.heading, tb.heading)
-        first = divergence.first_difference(ta.evading[:-1], tb.evading[:-1])
+        first = decision_split(ta, tb)
         split = len(error) if first is None else max(first, 2)
         shorter, longer = sorted((ta.path, tb.path), key=lambda p: divergence.arc_length(p)[-1])
         common_goals = sorted(set(ta.arrivals) & set(tb.arrivals))

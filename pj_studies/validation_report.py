@@ -51,6 +51,12 @@ PAIR_LABELS = {"twin_physics": "ideal twin vs physics", "actuated_physics": "act
 TRUST_AGREEMENT = 0.9
 """Outcome agreement below which the validity sentence says the twin stops being trustworthy [-]."""
 
+MODEL_ERROR_BOUND = 0.30
+"""[m] Median per-HAV time-aligned error of the actuated twin against MuJoCo before their first split above which
+the validity sentence says the kinematic vehicle model stops describing the physical one: the 30 cm per-HAV
+bound of the physics-validation issue (9). The actuated twin shares the physics' actuators, clocks and, up to
+the split, its decisions, so this error is the vehicle model's alone (slip, hitch geometry, mass)."""
+
 PRESET_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
 
 
@@ -364,11 +370,11 @@ def validity_figure(table: pd.DataFrame, parameter: str):
     """Agreement and unpredicted events (95 % intervals) and the divergence medians against the parameter."""
     spec = VALIDITY_PARAMETERS[parameter]
     presets = list(dict.fromkeys(table["preset"]))
-    fig = _figure(13, 4.0)
+    fig = _figure(17, 4.0)
     values = table["value"].to_numpy(dtype=float)
     finite = values[np.isfinite(values)]
     dodge = 0.012 * (np.ptp(finite) if len(finite) > 1 and np.ptp(finite) > 0 else 1.0)  # presets side by side
-    ax_agree, ax_events, ax_div = fig.subplots(1, 3)
+    ax_agree, ax_events, ax_div, ax_model = fig.subplots(1, 4)
     for k, name in enumerate(presets):
         color = PRESET_COLORS[k % len(PRESET_COLORS)]
         group = table[table["preset"] == name].sort_values("value")
@@ -385,7 +391,11 @@ def validity_figure(table: pd.DataFrame, parameter: str):
             column = f"frechet_median_{pair}"
             if column in group:
                 ax_div.plot(x, group[column], color=color, ls=style, marker="o", label=f"{name}: {PAIR_LABELS[pair]}")
-    for ax in (ax_agree, ax_events, ax_div):
+            column = f"max_error_before_split_median_{pair}"
+            if column in group:
+                ax_model.plot(x, group[column], color=color, ls=style, marker="o",
+                              label=f"{name}: {PAIR_LABELS[pair]}")
+    for ax in (ax_agree, ax_events, ax_div, ax_model):
         ax.set_xlabel(f"{parameter} {spec.symbol}")
         if spec.labels:
             ax.set_xticks(range(len(spec.labels)), spec.labels)
@@ -399,13 +409,18 @@ def validity_figure(table: pd.DataFrame, parameter: str):
     ax_div.set_ylabel("median Fréchet distance per HAV [m]")
     ax_div.set_yscale("log")
     ax_div.legend(fontsize=7)
+    ax_model.set_ylabel("median max error before the split per HAV [m]")
+    ax_model.set_yscale("log")
+    ax_model.axhline(MODEL_ERROR_BOUND, color="0.6", lw=0.8, ls=":")
+    ax_model.legend(fontsize=7)
     fig.suptitle(f"Validity map over {parameter} ({spec.symbol}); 95 % Wilson intervals")
     return fig
 
 
 def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
     """Per preset: the values where the twin–physics outcome agreement falls below TRUST_AGREEMENT (its interval's
-    upper end below it: significantly), or that it does not within the values tried."""
+    upper end below it: significantly), or that it does not within the values tried; then where the vehicle model
+    fails (`model_sentence`)."""
     spec = VALIDITY_PARAMETERS[parameter]
     sentences = []
     for name, group in table.groupby("preset", sort=False):
@@ -423,7 +438,26 @@ def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
                                zip(below["value"], below["twin_physics_agree_share"], below["runs"], strict=True))
             sentences.append(f"{parameter}, {name}: {reference}the twin–physics agreement is significantly below "
                              f"{100 * TRUST_AGREEMENT:.0f} % at {values}")
+        sentences[-1] += "; " + model_sentence(group, spec)
     return sentences
+
+
+def model_sentence(group: pd.DataFrame, spec) -> str:
+    """Where the actuated twin's median error before the split exceeds MODEL_ERROR_BOUND, for one preset's rows."""
+    column = "max_error_before_split_median_actuated_physics"
+    if column not in group or group[column].isna().all():
+        return "no actuated-twin error before a split measured"
+    errors = group.set_index("value")[column]
+    nominal = (f"{errors[spec.nominal]:.2f} m at the nominal {spec.label(spec.nominal)}, "
+               if spec.nominal in errors.index and np.isfinite(errors[spec.nominal]) else "")
+    above = errors[errors > MODEL_ERROR_BOUND]
+    if above.empty:
+        largest = errors.idxmax()
+        return (f"the actuated twin's error before the first split (median per HAV) is {nominal}within "
+                f"{MODEL_ERROR_BOUND:.2f} m at every value (largest {errors[largest]:.2f} m at {spec.label(largest)})")
+    values = ", ".join(f"{spec.label(v)} ({e:.2f} m)" for v, e in above.items())
+    return (f"the actuated twin's error before the first split (median per HAV) is {nominal}above "
+            f"{MODEL_ERROR_BOUND:.2f} m at {values}: there the kinematic vehicle model no longer describes the physics")
 
 
 # --- the report ----------------------------------------------------------------------------------------

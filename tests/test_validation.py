@@ -214,6 +214,12 @@ def _validity_runs(agree_by_value: dict[float, int], runs_per_value: int = 20):
     return pd.DataFrame(rows)
 
 
+def _validity_table_scaled(table, factor):
+    scaled = table.reset_index().copy()
+    scaled["max_error_before_split_median_actuated_physics"] *= factor
+    return scaled
+
+
 def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_below_the_trust_level():
     from pj_studies.validation_report import hav_divergence, trust_sentences, validity_figure, validity_table
 
@@ -226,6 +232,11 @@ def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_b
     assert "significantly below 90 % at 0.2 (40 % of 20 runs)" in sentence
     assert "0.4" not in sentence.split(" at ", 2)[-1]
     assert "at the nominal 0.8 the outcomes agree in 100 %" in sentence
+    # the vehicle model: the actuated twin's error before the split is 0.1 / μ m, above 0.3 m at μ = 0.2 only
+    assert ("error before the first split (median per HAV) is 0.12 m at the nominal 0.8, above 0.30 m at 0.2 "
+            "(0.50 m)") in sentence
+    within = trust_sentences(_validity_table_scaled(table, 0.5), "friction")[0]
+    assert "within 0.30 m at every value (largest 0.25 m at 0.2)" in within
     figure = validity_figure(table.reset_index(), "friction")
     assert any("μ" in ax.get_xlabel() for ax in figure.axes)
 
