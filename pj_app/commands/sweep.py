@@ -8,7 +8,7 @@ The ideal twin runs once; the other simulators (--simulators) once per setting, 
 written as sweep.parquet and printed. The paper saw paths grow more similar as the allowed acceleration
 grows (section 5.3): the columns say whether ours do, with measures that are not the start-up lag
 (pj_mujoco/compare.py): per pair the median over HAVs of the equal-arc Fréchet distance and of the
-time-aligned error while both runs still take the same evasive decisions (*_before_split), the equal-arc
+time-aligned error while both runs still take the same decisions (*_before_split), the equal-arc
 Fréchet distance and directed Hausdorff distance of the whole runs, and the first split step.
 """
 
