@@ -417,6 +417,41 @@ def validity_figure(table: pd.DataFrame, parameter: str):
     return fig
 
 
+def validity_overview(tables: dict[str, pd.DataFrame]):
+    """The whole validity map on one page: a row per parameter (`validity_table` of its study), its twin–physics
+    outcome agreement (95 % intervals) and the actuated twin's median error before the split against the value,
+    one curve per controller preset."""
+    fig = _figure(10, 2.3 * len(tables))
+    axes = fig.subplots(len(tables), 2, squeeze=False)
+    for (parameter, table), (ax_agree, ax_model) in zip(tables.items(), axes, strict=True):
+        spec = VALIDITY_PARAMETERS[parameter]
+        for k, name in enumerate(dict.fromkeys(table["preset"])):
+            color = PRESET_COLORS[k % len(PRESET_COLORS)]
+            group = table[table["preset"] == name].sort_values("value")
+            x = group["value"].to_numpy(dtype=float)
+            share = group["twin_physics_agree_share"].to_numpy(dtype=float)
+            err = np.vstack([share - group["twin_physics_agree_low"], group["twin_physics_agree_high"] - share])
+            ax_agree.errorbar(x, 100 * share, yerr=100 * err, color=color, marker="o", capsize=3, label=name)
+            column = "max_error_before_split_median_actuated_physics"
+            if column in group:
+                ax_model.plot(x, group[column], color=color, marker="o", label=name)
+        for ax in (ax_agree, ax_model):
+            ax.set_xlabel(f"{parameter} {spec.symbol}")
+            if spec.labels:
+                ax.set_xticks(range(len(spec.labels)), spec.labels)
+            ax.axvline(spec.nominal, color="0.85", lw=3, zorder=0)
+        ax_agree.set_ylabel("same outcome,\ntwin vs physics [%]")
+        ax_agree.set_ylim(-5, 105)
+        ax_agree.axhline(100 * TRUST_AGREEMENT, color="0.6", lw=0.8, ls=":")
+        ax_model.set_ylabel("actuated twin error\nbefore the split [m]")
+        ax_model.set_yscale("log")
+        ax_model.axhline(MODEL_ERROR_BOUND, color="0.6", lw=0.8, ls=":")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle("Validity map: one physical parameter at a time (grey bar: nominal; dotted: 90 % agreement, "
+                 f"{MODEL_ERROR_BOUND:.2f} m)", fontsize=10)
+    return fig
+
+
 def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
     """Per preset: the values where the twin–physics outcome agreement falls below TRUST_AGREEMENT (its interval's
     upper end below it: significantly), or that it does not within the values tried; then where the vehicle model

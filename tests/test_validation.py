@@ -221,7 +221,13 @@ def _validity_table_scaled(table, factor):
 
 
 def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_below_the_trust_level():
-    from pj_studies.validation_report import hav_divergence, trust_sentences, validity_figure, validity_table
+    from pj_studies.validation_report import (
+        hav_divergence,
+        trust_sentences,
+        validity_figure,
+        validity_overview,
+        validity_table,
+    )
 
     runs = _validity_runs({0.2: 8, 0.4: 17, 0.8: 20})
     table = validity_table(runs, hav_divergence(runs)).set_index("value")
@@ -239,6 +245,8 @@ def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_b
     assert "within 0.30 m at every value (largest 0.25 m at 0.2)" in within
     figure = validity_figure(table.reset_index(), "friction")
     assert any("μ" in ax.get_xlabel() for ax in figure.axes)
+    overview = validity_overview({"friction": table.reset_index(), "payload": table.reset_index()})
+    assert len(overview.axes) == 4 and "payload" in overview.axes[2].get_xlabel()
 
 
 def test_runs_are_binned_by_the_commanded_lateral_acceleration_over_what_friction_carries():
