@@ -384,6 +384,22 @@ escape_distance (d_esc, an action inside the clearance could also end further aw
 experiment of issue 9 that was not kept (docs/comparison.md, commit 285593b)."""
 
 
+def without_retired(data: Any) -> Any:
+    """`data` (any nesting of dicts and lists, e.g. a study's design) with every RETIRED field at its off value
+    removed from the sections that hold it, so that a record written while the field existed compares equal to
+    one written now. Other values are kept (loading them is the error `_from_dict` names)."""
+    if isinstance(data, list):
+        return [without_retired(item) for item in data]
+    if not isinstance(data, dict):
+        return data
+    out = {key: without_retired(value) for key, value in data.items()}
+    for (section, name), off in RETIRED.items():
+        key = section.rsplit(".", 1)[-1]
+        if isinstance(out.get(key), dict) and out[key].get(name, object()) == off:
+            out[key] = {k: v for k, v in out[key].items() if k != name}
+    return out
+
+
 def _from_dict(cls, data: dict[str, Any], where: str):
     if not isinstance(data, dict):
         raise ValueError(f"{where} must be a mapping; got {type(data).__name__}")

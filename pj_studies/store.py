@@ -35,6 +35,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from pj_core.checks import strict_json
+from pj_core.params import without_retired
 
 MANIFEST = "study.json"
 RUNS = "runs"
@@ -130,6 +131,7 @@ class StudyStore:
         design = json.loads(json.dumps(strict_json(design), allow_nan=False))  # tuples -> lists, as read back
         old = self.read_manifest()
         if old is not None:
+            old = {**old, "design": without_retired(old.get("design", {}))}  # written before a field was retired
             if old.get("study") != study:
                 raise ValueError(f"{str(self.root)!r} holds a {old.get('study')!r} study, not {study!r}; "
                                  "use another --out")

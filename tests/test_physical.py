@@ -357,3 +357,14 @@ def test_a_retired_field_loads_at_its_off_value_and_any_other_value_is_a_one_lin
                                          r"value 0.0 still loads, got 4.0") as error:
         ControllerParams.from_dict(data)
     assert "\n" not in str(error.value)
+
+
+def test_a_study_design_written_with_a_retired_field_at_its_off_value_compares_equal_to_one_written_now():
+    from pj_core.params import without_retired
+
+    now = {"params": {"physical": PHYSICAL.to_dict()}, "max_steps": 10}
+    old = {"params": {"physical": {**PHYSICAL.to_dict(), "physical": {**PHYSICAL.to_dict()["physical"],
+                                                                     "escape_distance": 0.0}}}, "max_steps": 10}
+    assert old != now and without_retired(old) == now
+    kept = {"physical": {"escape_distance": 4.0}}
+    assert without_retired(kept) == kept  # not its off value: loading it is the error
