@@ -63,3 +63,16 @@ def test_the_default_layout_shows_vehicles_the_follow_view_and_the_signals(tools
     results = tools.check(png, list(REGIONS.values()), colours=colours)
     for (passed, line), name in zip(results, REGIONS, strict=True):
         assert passed, f"{name} view looks empty: {line} (screenshot {tmp_path / 'viewer.png'})"
+
+
+def test_stopping_the_viewer_server_stops_its_whole_process_group():
+    # `rerun` on PATH is a Python launcher whose child is the server: stopping the launcher alone left servers
+    # running (four of them, at a core's worth of CPU, after one day of screenshots). A shell with a child stands in.
+    import os
+    import subprocess
+
+    launcher = subprocess.Popen(["sh", "-c", "sleep 60 & wait"], start_new_session=True)
+    viewer_check().stop_group(launcher, wait=5.0)
+    assert launcher.returncode is not None
+    with pytest.raises(ProcessLookupError):
+        os.killpg(launcher.pid, 0)  # nobody left in the group

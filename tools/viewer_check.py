@@ -36,11 +36,12 @@ import io
 import json
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
 import time
-from contextlib import ExitStack, contextmanager
+from contextlib import ExitStack, contextmanager, suppress
 from pathlib import Path
 from urllib.parse import quote
 
@@ -89,18 +90,30 @@ def serve_recording(rrd: Path, timeout: float = 30.0, blueprint: Path | None = N
     grpc, web = free_port(), free_port()
     command = [rerun, "--serve-web", "--bind", "127.0.0.1", "--port", str(grpc), "--web-viewer-port", str(web),
                str(rrd), *([str(blueprint)] if blueprint else [])]
-    server = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    # Its own process group: the `rerun` on PATH may be a Python launcher whose child is the viewer binary, and
+    # stopping only the launcher would leave the server running (it did, serving at a core's worth of CPU).
+    server = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         wait_for_port(grpc, timeout)
         wait_for_port(web, timeout)
         data = f"rerun+http://127.0.0.1:{grpc}/proxy"
         yield f"http://127.0.0.1:{web}/?url={quote(data, safe='')}&renderer=webgl"
     finally:
-        server.terminate()
-        try:
-            server.wait(10)
-        except subprocess.TimeoutExpired:
-            server.kill()
+        stop_group(server)
+
+
+def stop_group(process: subprocess.Popen, wait: float = 10.0) -> None:
+    """SIGTERM to `process`'s whole process group, SIGKILL to what is left of it after `wait` seconds."""
+    with suppress(ProcessLookupError):
+        os.killpg(process.pid, signal.SIGTERM)
+        deadline = time.monotonic() + wait
+        while time.monotonic() < deadline:
+            process.poll()  # reap the launcher, so that only live members keep the group
+            os.killpg(process.pid, 0)  # ProcessLookupError once every member has exited
+            time.sleep(0.1)
+        os.killpg(process.pid, signal.SIGKILL)
+    with suppress(subprocess.TimeoutExpired):
+        process.wait(wait)
 
 
 class DevTools:
