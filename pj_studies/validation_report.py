@@ -363,7 +363,38 @@ def validity_table(runs: pd.DataFrame, havs: pd.DataFrame) -> pd.DataFrame:
     table = events.merge(wide, on=["preset", "value"], how="left")
     table["physics_max_lateral_acceleration_median"] = [lateral.get((p, v), np.nan)
                                                         for p, v in zip(table["preset"], table["value"], strict=True)]
+    table = table.merge(model_error_tests(runs), on=["preset", "value"], how="left")
     return table.sort_values(["preset", "value"], ignore_index=True)
+
+
+MODEL_ERROR = "actuated_physics_max_error_before_split_median"
+"""The run-level column the validity map's model test reads: the median over the run's HAVs of the actuated twin's
+max error against physics before their first differing decision [m]."""
+
+
+def model_error_tests(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per (preset, value): the one-sided paired Wilcoxon signed-rank p that the actuated twin's error before the
+    split (MODEL_ERROR) is larger than at the parameter's nominal value, over the scenarios (seeds) both ran; every
+    value meets the same scenarios. NaN at the nominal, and with fewer than 6 differing pairs."""
+    from scipy.stats import wilcoxon
+
+    done = finished(runs)
+    records = []
+    if done.empty or MODEL_ERROR not in done or done["parameter"].isna().all():
+        return pd.DataFrame(columns=["preset", "value", "model_error_pairs", "model_error_p"])
+    nominal = VALIDITY_PARAMETERS[done["parameter"].dropna().iloc[0]].nominal
+    for preset, group in done.groupby("preset", sort=False):
+        wide = group.pivot_table(index="seed", columns="value", values=MODEL_ERROR, aggfunc="first")
+        for value in wide.columns:
+            p, pairs = np.nan, 0
+            if value != nominal and nominal in wide.columns:
+                both = wide[[value, nominal]].dropna()
+                difference = (both[value] - both[nominal]).to_numpy(dtype=float)
+                pairs = len(difference)
+                if np.count_nonzero(difference) >= 6:
+                    p = float(wilcoxon(difference, alternative="greater").pvalue)
+            records.append({"preset": preset, "value": value, "model_error_pairs": pairs, "model_error_p": p})
+    return pd.DataFrame(records)
 
 
 def validity_figure(table: pd.DataFrame, parameter: str):
@@ -477,22 +508,32 @@ def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
     return sentences
 
 
+MODEL_ERROR_P = 0.05
+"""Significance of the paired test (`model_error_tests`) for the validity sentence's "larger than at the nominal"."""
+
+
 def model_sentence(group: pd.DataFrame, spec) -> str:
-    """Where the actuated twin's median error before the split exceeds MODEL_ERROR_BOUND, for one preset's rows."""
+    """For one preset's rows: the values where the actuated twin's median error before the split is above
+    MODEL_ERROR_BOUND and significantly larger than at the nominal value (paired over the same scenarios), there
+    the vehicle model stops describing the physical vehicle; or that it does not within the values tried."""
     column = "max_error_before_split_median_actuated_physics"
     if column not in group or group[column].isna().all():
         return "no actuated-twin error before a split measured"
-    errors = group.set_index("value")[column]
+    rows = group.set_index("value")
+    errors = rows[column]
+    p = rows["model_error_p"] if "model_error_p" in rows else pd.Series(np.nan, index=rows.index)
     nominal = (f"{errors[spec.nominal]:.2f} m at the nominal {spec.label(spec.nominal)}, "
                if spec.nominal in errors.index and np.isfinite(errors[spec.nominal]) else "")
-    above = errors[errors > MODEL_ERROR_BOUND]
-    if above.empty:
+    failing = errors[(errors > MODEL_ERROR_BOUND) & (p < MODEL_ERROR_P)]
+    if failing.empty:
         largest = errors.idxmax()
-        return (f"the actuated twin's error before the first split (median per HAV) is {nominal}within "
-                f"{MODEL_ERROR_BOUND:.2f} m at every value (largest {errors[largest]:.2f} m at {spec.label(largest)})")
-    values = ", ".join(f"{spec.label(v)} ({e:.2f} m)" for v, e in above.items())
+        return (f"the actuated twin's error before the first split (median per HAV) is {nominal}nowhere both above "
+                f"{MODEL_ERROR_BOUND:.2f} m and significantly larger than at the nominal (largest "
+                f"{errors[largest]:.2f} m at {spec.label(largest)})")
+    values = ", ".join(f"{spec.label(v)} ({errors[v]:.2f} m, p = {p[v]:.2g})" for v in failing.index)
     return (f"the actuated twin's error before the first split (median per HAV) is {nominal}above "
-            f"{MODEL_ERROR_BOUND:.2f} m at {values}: there the kinematic vehicle model no longer describes the physics")
+            f"{MODEL_ERROR_BOUND:.2f} m and larger than there (paired Wilcoxon p < {MODEL_ERROR_P:g}) at {values}: "
+            "there the kinematic vehicle model no longer describes the physical vehicle")
 
 
 # --- the report ----------------------------------------------------------------------------------------

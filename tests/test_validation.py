@@ -202,6 +202,8 @@ def _validity_runs(agree_by_value: dict[float, int], runs_per_value: int = 20):
         for k in range(runs_per_value):
             physics = "success" if k < agree else "deadlock"
             row = {"run_id": f"validity/v{value}/seed{k:05d}", "preset": "p", "n_havs": 1, "value": value,
+                   "seed": k, "parameter": "friction",
+                   "actuated_physics_max_error_before_split_median": 0.1 / value + 0.001 * k,
                    "outcome": physics, "outcome_twin": "success", "outcome_actuated": physics,
                    "outcome_physics": physics, "physics_max_lateral_acceleration": 3.0}
             for sim in validation.SIMULATORS:
@@ -238,11 +240,15 @@ def test_the_validity_map_says_where_the_outcome_agreement_falls_significantly_b
     assert "significantly below 90 % at 0.2 (40 % of 20 runs)" in sentence
     assert "0.4" not in sentence.split(" at ", 2)[-1]
     assert "at the nominal 0.8 the outcomes agree in 100 %" in sentence
-    # the vehicle model: the actuated twin's error before the split is 0.1 / μ m, above 0.3 m at μ = 0.2 only
-    assert ("error before the first split (median per HAV) is 0.12 m at the nominal 0.8, above 0.30 m at 0.2 "
-            "(0.50 m)") in sentence
+    # the vehicle model: the actuated twin's error before the split is 0.1 / μ m, above 0.3 m at μ = 0.2 only, and
+    # larger than at the nominal in all 20 paired scenarios (one-sided Wilcoxon, 20 equal differences: p = 3.9e-6)
+    assert ("error before the first split (median per HAV) is 0.12 m at the nominal 0.8, above 0.30 m and larger "
+            "than there (paired Wilcoxon p < 0.05) at 0.2 (0.50 m, p = 3.9e-06)") in sentence
     within = trust_sentences(_validity_table_scaled(table, 0.5), "friction")[0]
-    assert "within 0.30 m at every value (largest 0.25 m at 0.2)" in within
+    assert "nowhere both above 0.30 m and significantly larger than at the nominal (largest 0.25 m at 0.2)" in within
+    noisy = table.reset_index().copy()  # above the bound but not larger than at the nominal: not flagged
+    noisy["model_error_p"] = 0.4
+    assert "nowhere both above" in trust_sentences(noisy, "friction")[0]
     figure = validity_figure(table.reset_index(), "friction")
     assert any("μ" in ax.get_xlabel() for ax in figure.axes)
     overview = validity_overview({"friction": table.reset_index(), "payload": table.reset_index()})
