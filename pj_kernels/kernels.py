@@ -860,3 +860,62 @@ def discrete_frechet(a, b):
             current[j] = max(d, best)
         previous, current = current, previous
     return previous[n - 1]
+
+
+@_jit
+def _increments(state, scaled, out):
+    """jackknife._headings_step's increments: out_j = (−ds/l_j · sin δ_j) · Π_{k<j} cos δ_k, the product
+    accumulated left to right as numpy's cumprod does."""
+    product = 1.0
+    for j in range(out.shape[0]):
+        delta = state[j + 1] - state[j]
+        out[j] = scaled[j] * math.sin(delta)
+        if j > 0:
+            product = product * math.cos(state[j] - state[j - 1])
+            out[j] = out[j] * product
+
+
+@_jit
+def _advance(state, turn, change, fraction, out):
+    """jackknife._headings_step's advance: the truck heading by fraction·turn, the others by fraction·change."""
+    out[0] = state[0] + fraction * turn
+    for j in range(change.shape[0]):
+        out[j + 1] = state[j + 1] + fraction * change[j]
+
+
+@_jit
+def jackknife_rollout(start, scaled, turn, bound, valid):
+    """The loop of pj_core.behaviors.jackknife.predicted_jackknife_danger: (k, A) True where the RK4 steps of an
+    action's braking rollout articulate a valid joint past its bound.
+
+    start: (k, N+1) headings; scaled: (k, A, N) −ds / l_j; turn: (k, A, M) the truck's heading change per step;
+    bound: (k, N) the joints' limits; valid: (k, N) bool. The reference's operations in its order, per action.
+    """
+    k_count, a_count, n_joints = scaled.shape
+    m_steps = turn.shape[2]
+    exceeded = np.zeros((k_count, a_count), dtype=np.bool_)
+    state = np.empty(n_joints + 1)
+    trial = np.empty(n_joints + 1)
+    k1, k2, k3, k4 = np.empty(n_joints), np.empty(n_joints), np.empty(n_joints), np.empty(n_joints)
+    for i in range(k_count):
+        for a in range(a_count):
+            state[:] = start[i]
+            s = scaled[i, a]
+            hit = False
+            for n in range(m_steps):
+                t = turn[i, a, n]
+                _increments(state, s, k1)
+                _advance(state, t, k1, 0.5, trial)
+                _increments(trial, s, k2)
+                _advance(state, t, k2, 0.5, trial)
+                _increments(trial, s, k3)
+                _advance(state, t, k3, 1.0, trial)
+                _increments(trial, s, k4)
+                state[0] = state[0] + 1.0 * t
+                for j in range(n_joints):
+                    state[j + 1] = state[j + 1] + 1.0 * ((k1[j] + 2 * (k2[j] + k3[j]) + k4[j]) / 6)
+                for j in range(n_joints):
+                    if valid[i, j] and abs(state[j + 1] - state[j]) > bound[i, j]:
+                        hit = True
+            exceeded[i, a] = hit
+    return exceeded

@@ -11,10 +11,19 @@ import sys
 
 from pj_core import acceleration
 from pj_kernels import compiled
-from pj_kernels.kernels import commands_within, discrete_frechet, dubins_plan, judge, numba, sample_path, step
+from pj_kernels.kernels import (
+    commands_within,
+    discrete_frechet,
+    dubins_plan,
+    jackknife_rollout,
+    judge,
+    numba,
+    sample_path,
+    step,
+)
 
-__all__ = ["commands_within", "compiled_decide", "discrete_frechet", "dubins_plan", "install", "judge", "sample_path",
-           "step"]
+__all__ = ["commands_within", "compiled_decide", "discrete_frechet", "dubins_plan", "install", "jackknife_rollout",
+           "judge", "sample_path", "step"]
 
 
 def compiled_decide(controller) -> compiled.CompiledDecide | None:

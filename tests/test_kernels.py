@@ -260,3 +260,30 @@ def test_the_actuated_twin_on_the_compiled_step_is_its_numpy_run(monkeypatch, pr
     assert runs["compiled"].outcome == runs["numpy"].outcome
     for column in runs["numpy"].trace:
         np.testing.assert_array_equal(runs["compiled"].trace[column], runs["numpy"].trace[column], err_msg=column)
+
+
+@needs_numba
+def test_the_compiled_articulation_prediction_is_the_numpy_one(monkeypatch):
+    # The physical controller's braking-rollout jackknife check on random trains, actions and steering ramps,
+    # some joints near or past the 75° limit.
+    from pj_core.behaviors.jackknife import predicted_jackknife_danger
+
+    rng = np.random.default_rng(12)
+    dangers: list[float] = []
+    for trial in range(30):
+        k, n_joints, actions = int(rng.integers(1, 4)), int(rng.integers(1, 6)), int(rng.integers(1, 30))
+        lengths = np.column_stack([rng.uniform(1.5, 4, k), rng.uniform(1, 5, (k, n_joints))])
+        headings = np.cumsum(rng.normal(0, 0.6 if trial % 3 else 1.2, (k, n_joints + 1)), axis=1)
+        valid = rng.random((k, n_joints)) < 0.9
+        speed = rng.choice([0.0, 1.0, 2.0, 3.0, 4.0], (k, actions))
+        steering = rng.uniform(-0.7, 0.7, (k, actions))
+        current = rng.uniform(-0.7, 0.7, k)
+        limits = (rng.uniform(1, 2.5, k), rng.uniform(0.1, 0.5, k), rng.uniform(0.3, 0.8, k),
+                  np.full(k, math.radians(75)))
+        results = {}
+        for path in ("numpy", "compiled"):
+            monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+            results[path] = predicted_jackknife_danger(headings, lengths, valid, speed, steering, current, limits, 9)
+        np.testing.assert_array_equal(results["compiled"], results["numpy"])
+        dangers.extend(results["numpy"].ravel().tolist())
+    assert 0.05 < np.mean(dangers) < 0.95  # both verdicts occur: the comparison means something

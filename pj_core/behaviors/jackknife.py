@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pj_core import acceleration
 from pj_core.vehicle import articulation
 
 
@@ -74,6 +75,12 @@ def predicted_jackknife_danger(headings, lengths, valid, speed, steering, curren
     lengths = np.asarray(lengths, dtype=float)
     turn = np.tan(phi) / lengths[:, :1, None] * step[..., None]  # (k, A, M) truck heading change per step
     scaled = -step[..., None] / lengths[:, None, 1:]  # (k, A, N): −ds / l_j
+    kernels = acceleration.kernels()
+    if kernels is not None:  # the same steps, compiled (pj_kernels.kernels.jackknife_rollout)
+        exceeded = kernels.jackknife_rollout(np.ascontiguousarray(start), np.ascontiguousarray(scaled),
+                                             np.ascontiguousarray(turn), np.ascontiguousarray(bound[:, 0, :]),
+                                             np.ascontiguousarray(valid, dtype=bool))
+        return np.where(speed > 0, exceeded, False).astype(float)
     exceeded = np.zeros(speed.shape, dtype=bool)
     check = valid[:, None, :]
     for n in range(n_steps):
