@@ -2,7 +2,7 @@
 
     pj study swarm --sizes 2,3,5,7,10,20 --densities 0.05,0.10,0.15,0.20,0.25 --runs 500 --out DIR
     pj study avoid-jack --runs 2500 --density 0.12 --out DIR
-    pj study params --out DIR --preset-name tuned
+    pj study params --out DIR [--preset-out pj_core/data/presets/tuned.json]
     pj study swarm --runs 20 --out DIR --workers 2            (a quick look; more --runs later extends it)
     pj study swarm --out DIR --scheduler tcp://host:8786      (a Dask cluster; or --scheduler local)
     pj study validate --sizes 1,2,3 --runs 50 --out DIR       (random baggage fleets in the ideal twin, the
