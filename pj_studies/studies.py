@@ -154,9 +154,11 @@ class GridDesign:
         return [(n, d) for n in self.sizes for d in self.densities]
 
     def tasks(self) -> list[RunTask]:
+        """Seed by seed through all cells, so that a study stopped partway has about as many runs in every cell
+        (the 500-run grid spans sessions; its hardest cell is not left for last)."""
         return [RunTask(self.study, grid_cell(n, d), n, d, self.seed_base + k, self.max_steps, self.params,
                         world=self.world, n_goals=self.n_goals, controller=self.controller)
-                for n, d in self.cells() for k in range(self.runs)]
+                for k in range(self.runs) for n, d in self.cells()]
 
 
 @dataclass(frozen=True)

@@ -501,3 +501,13 @@ def test_the_params_figure_names_each_parameter_by_its_symbol_and_unit_from_the_
     assert parameter_label("evade.weight") == ("$w_{evade}$", "")
     labels = [parameter_label(path) for path in studies.DEFAULT_PARAMETERS]
     assert all(symbol.startswith("$") for symbol, _ in labels)  # none falls back to its code name
+
+
+def test_a_grid_runs_seed_by_seed_through_all_cells_so_a_stopped_study_is_balanced():
+    design = studies.swarm_design(sizes=(2, 20), densities=(0.05, 0.25), runs=3, params={})
+    tasks = design.tasks()
+    cells = {(t.n_havs, t.density) for t in tasks}
+    assert len(tasks) == 12 and len(cells) == 4
+    for k in range(3):  # each block of four tasks is one seed in every cell, the hardest cell included
+        block = tasks[4 * k: 4 * k + 4]
+        assert {(t.n_havs, t.density) for t in block} == cells and {t.seed for t in block} == {k}
