@@ -28,7 +28,7 @@ from pettingzoo import ParallelEnv
 
 from pj_core.params import ControllerParams
 from pj_core.run import RunParams
-from pj_envs.render import PhysicsView, TopView
+from pj_envs.render import EpisodeView
 from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session
 from pj_envs.spaces import action_space, checked_actions, observation_space, observations
@@ -64,7 +64,7 @@ class BaggageFleetEnv(ParallelEnv):
         self.n_segments = [len(h.geometry.lengths) for h in scenario_now.havs]
         self.radii = scenario_now.radii
         self._commands = np.zeros((scenario_now.n_havs, 2))
-        self._view: Any = None
+        self._view = EpisodeView(width, height)
         self.rng = np.random.default_rng()
         # One space object per agent, the same at every call (PettingZoo's API test checks it).
         others = len(self.possible_agents) - 1
@@ -90,10 +90,7 @@ class BaggageFleetEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict[str, Any] | None = None):
         if seed is not None or self.session is None:
             self.rng = np.random.default_rng(seed)
-        simulator = self.episodes.simulator
         self.episodes.start(self.rng)
-        if self.episodes.simulator is not simulator and self._view is not None:
-            self.close()
         self.agents = list(self.possible_agents)
         self._commands = np.zeros((len(self.possible_agents), 2))
         return self._observations(), {agent: {} for agent in self.agents}
@@ -130,17 +127,7 @@ class BaggageFleetEnv(ParallelEnv):
             return None
         if self.session is None:
             raise RuntimeError("BaggageFleetEnv.render before reset()")
-        if self._view is None:
-            self._view = (PhysicsView(self.episodes.simulator, self.width, self.height)
-                          if self.episodes.simulator_name == "physics"
-                          else TopView(self.episodes.scenario, self.width, self.height))
-        if isinstance(self._view, PhysicsView):
-            return self._view.draw()
-        if self._view.scenario is not self.episodes.scenario:
-            self._view = TopView(self.episodes.scenario, self.width, self.height)
-        return self._view.draw(self.session.observation)
+        return self._view.draw(self.episodes, self.session.observation)
 
     def close(self):
-        if isinstance(self._view, PhysicsView):
-            self._view.close()
-        self._view = None
+        self._view.close()

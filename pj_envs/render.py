@@ -5,6 +5,7 @@
                  the largest footprint radius, x to the right, y up
     PhysicsView  mujoco.Renderer on the scene's camera "overview" (offscreen GL: MUJOCO_GL=egl or osmesa, set
                  before mujoco is imported; on Debian `apt-get install libosmesa6`)
+    EpisodeView  the one an environment's current episode needs, rebuilt when the episode changes
 """
 
 from __future__ import annotations
@@ -79,3 +80,27 @@ class PhysicsView:
 
     def close(self) -> None:
         self.renderer.close()
+
+
+class EpisodeView:
+    """The frames of an environment's current episode (`pj_envs.train.Episodes`): a `PhysicsView` of its physics
+    scene or a `TopView` of its scenario, rebuilt when an episode brings another scene or scenario."""
+
+    def __init__(self, width: int = 480, height: int = 480):
+        self.width, self.height = width, height
+        self.view: TopView | PhysicsView | None = None
+
+    def draw(self, episodes, observation: Observation) -> np.ndarray:
+        if episodes.simulator_name == "physics":
+            if not (isinstance(self.view, PhysicsView) and self.view.scene is episodes.simulator):
+                self.close()
+                self.view = PhysicsView(episodes.simulator, self.width, self.height)
+            return self.view.draw()
+        if not (isinstance(self.view, TopView) and self.view.scenario is episodes.scenario):
+            self.view = TopView(episodes.scenario, self.width, self.height)
+        return self.view.draw(observation)
+
+    def close(self) -> None:
+        if isinstance(self.view, PhysicsView):
+            self.view.close()
+        self.view = None

@@ -38,7 +38,7 @@ import numpy as np
 from pj_core.params import ControllerParams
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
-from pj_envs.render import PhysicsView, TopView
+from pj_envs.render import EpisodeView
 from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session, command_limits, default_params, make_simulator
 from pj_envs.spaces import action_space, checked_action, observation_space, observations
@@ -127,7 +127,7 @@ class BaggageTrainEnv(gym.Env):
         self.observation_space = observation_space(self.n_segments - 1, v_max, phi_max)
         self._command = np.zeros(2)
         self._done = True
-        self._view: Any = None
+        self._view = EpisodeView(width, height)
 
     @property
     def session(self) -> Session:
@@ -139,10 +139,7 @@ class BaggageTrainEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        simulator = self.episodes.simulator
         self.episodes.start(self.np_random)
-        if self.episodes.simulator is not simulator and self._view is not None:
-            self.close()
         self._command = np.zeros(2)
         self._done = False
         return self._observation(), {"distance_m": float(self.episodes.scenario.world.distance(
@@ -171,17 +168,7 @@ class BaggageTrainEnv(gym.Env):
             return None
         if self.session is None:
             raise RuntimeError("BaggageTrainEnv.render before reset()")
-        if self._view is None:
-            self._view = (PhysicsView(self.episodes.simulator, self.width, self.height)
-                          if self.episodes.simulator_name == "physics"
-                          else TopView(self.episodes.scenario, self.width, self.height))
-        if isinstance(self._view, PhysicsView):
-            return self._view.draw()
-        if self._view.scenario is not self.episodes.scenario:
-            self._view = TopView(self.episodes.scenario, self.width, self.height)
-        return self._view.draw(self.session.observation)
+        return self._view.draw(self.episodes, self.session.observation)
 
     def close(self):
-        if isinstance(self._view, PhysicsView):
-            self._view.close()
-        self._view = None
+        self._view.close()
