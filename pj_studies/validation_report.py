@@ -397,6 +397,13 @@ def model_error_tests(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(records)
 
 
+def _share_errorbar(ax, x, group: pd.DataFrame, column: str, **style) -> None:
+    """The share `{column}_share` of each row in % against x, whiskers to its Wilson interval (`_low`, `_high`)."""
+    share = group[f"{column}_share"].to_numpy(dtype=float)
+    err = np.vstack([share - group[f"{column}_low"], group[f"{column}_high"] - share])
+    ax.errorbar(x, 100 * share, yerr=100 * err, marker="o", capsize=3, **style)
+
+
 def validity_figure(table: pd.DataFrame, parameter: str):
     """Agreement and unpredicted events (95 % intervals) and the divergence medians against the parameter."""
     spec = VALIDITY_PARAMETERS[parameter]
@@ -411,13 +418,9 @@ def validity_figure(table: pd.DataFrame, parameter: str):
         group = table[table["preset"] == name].sort_values("value")
         x = group["value"].to_numpy(dtype=float) + (k - (len(presets) - 1) / 2) * dodge
         for pair, style in (("twin_physics", "-"), ("actuated_physics", "--")):
-            share = group[f"{pair}_agree_share"].to_numpy(dtype=float)
-            err = np.vstack([share - group[f"{pair}_agree_low"], group[f"{pair}_agree_high"] - share])
-            ax_agree.errorbar(x, 100 * share, yerr=100 * err, color=color, ls=style, marker="o", capsize=3,
-                              label=f"{name}: {PAIR_LABELS[pair]}")
-        share = group["unpredicted_by_twin_share"].to_numpy(dtype=float)
-        err = np.vstack([share - group["unpredicted_by_twin_low"], group["unpredicted_by_twin_high"] - share])
-        ax_events.errorbar(x, 100 * share, yerr=100 * err, color=color, marker="o", capsize=3, label=name)
+            _share_errorbar(ax_agree, x, group, f"{pair}_agree", color=color, ls=style,
+                            label=f"{name}: {PAIR_LABELS[pair]}")
+        _share_errorbar(ax_events, x, group, "unpredicted_by_twin", color=color, label=name)
         for pair, style in (("twin_physics", "-"), ("actuated_physics", "--")):
             column = f"frechet_median_{pair}"
             if column in group:
@@ -460,9 +463,7 @@ def validity_overview(tables: dict[str, pd.DataFrame]):
             color = PRESET_COLORS[k % len(PRESET_COLORS)]
             group = table[table["preset"] == name].sort_values("value")
             x = group["value"].to_numpy(dtype=float)
-            share = group["twin_physics_agree_share"].to_numpy(dtype=float)
-            err = np.vstack([share - group["twin_physics_agree_low"], group["twin_physics_agree_high"] - share])
-            ax_agree.errorbar(x, 100 * share, yerr=100 * err, color=color, marker="o", capsize=3, label=name)
+            _share_errorbar(ax_agree, x, group, "twin_physics_agree", color=color, label=name)
             column = "max_error_before_split_median_actuated_physics"
             if column in group:
                 ax_model.plot(x, group[column], color=color, marker="o", label=name)
