@@ -107,13 +107,6 @@ def discrete_frechet(path_a, path_b) -> float:
     return float(coupling[-1, -1])
 
 
-def first_difference(flags_a, flags_b) -> int | None:
-    """First index where two boolean sequences differ over their common length, or None."""
-    n = min(len(flags_a), len(flags_b))
-    differs = np.flatnonzero(np.asarray(flags_a[:n]) != np.asarray(flags_b[:n]))
-    return int(differs[0]) if len(differs) else None
-
-
 def cut_at_arc_length(path, length: float):
     """The path up to arc length `length` [m], its last point interpolated on the segment where it ends: (K, 2)."""
     path = np.asarray(path, dtype=float)

@@ -57,11 +57,6 @@ def test_heading_error_wraps_around_pi():
     assert divergence.heading_error([math.pi - 0.1], [-math.pi + 0.1])[0] == pytest.approx(0.2)
 
 
-def test_first_difference_finds_the_first_disagreement():
-    assert divergence.first_difference([0, 0, 1, 1], [0, 0, 0, 1]) == 2
-    assert divergence.first_difference([0, 1], [0, 1, 0]) is None
-
-
 def arc(radius: float, sweep: float, n: int) -> np.ndarray:
     t = np.linspace(0.0, sweep, n)
     return np.column_stack([radius * np.sin(t), radius * (1 - np.cos(t))])

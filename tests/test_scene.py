@@ -222,3 +222,21 @@ def test_a_preset_that_sets_its_own_jackknife_check_gets_no_exemption():
     physical_like = dataclasses.replace(ControllerParams().jackknife, limit=math.radians(89.0))
     with pytest.raises(ValueError, match="jackknife.limit"):
         check_consistency(ControllerParams().replace("jackknife", physical_like), [vehicle_preset("baggage-2cart")])
+
+
+def test_the_split_is_the_first_step_whose_decisions_differ_in_evasion_arrival_goal_or_speed():
+    decision_split = compare.decision_split
+
+    def track(evading=(0, 0, 0, 0, 0), arrived=(0, 0, 0, 0, 0), goal=(0, 0, 0, 0, 0), speed=(4, 4, 4, 4, 4)):
+        n = len(evading)
+        return compare._Track(np.zeros((n, 2)), np.zeros(n), np.array(evading, bool), np.array(arrived, bool),
+                      np.array(goal), np.array(speed, float), {}, [])
+
+    same = track()
+    assert decision_split(same, track()) is None
+    assert decision_split(same, track(evading=(0, 0, 1, 1, 1))) == 2
+    assert decision_split(same, track(arrived=(0, 1, 1, 1, 1))) == 1
+    assert decision_split(same, track(goal=(0, 0, 0, 1, 1))) == 3
+    assert decision_split(same, track(speed=(4, 4, 4, 3, 3))) == 3
+    assert decision_split(same, track(speed=(4, 4 + 1e-9, 4, 4, 4))) is None  # within SPEED_SPLIT
+    assert decision_split(same, track(evading=(0, 0, 0, 0, 1))) is None  # the last row is the final state
