@@ -866,13 +866,14 @@ def discrete_frechet(a, b):
 def _increments(state, scaled, out):
     """jackknife._headings_step's increments: out_j = (−ds/l_j · sin δ_j) · Π_{k<j} cos δ_k, the product
     accumulated left to right as numpy's cumprod does."""
-    product = 1.0
+    product, previous = 1.0, 0.0
     for j in range(out.shape[0]):
         delta = state[j + 1] - state[j]
         out[j] = scaled[j] * math.sin(delta)
         if j > 0:
-            product = product * math.cos(state[j] - state[j - 1])
+            product = product * math.cos(previous)
             out[j] = out[j] * product
+        previous = delta
 
 
 @_jit
