@@ -16,14 +16,20 @@ raise (error runs are counted apart):
     stranded_in_livelocked             standing at their current goal* when the run ends (goals advance
                                        together, so the current goal is goal min(reached); a HAV that
                                        reached its first goal in a run stuck before the second hand-out is
-                                       not stranded), averaged over deadlocked (livelocked) runs
+                                       not stranded), averaged over deadlocked (livelocked) runs; *_lo, *_hi
+                                       its 95 % interval with those runs as clusters
+    hav_stranded_success,              the HAV-level shares in the stranded reading (the paper's Fig. b: its
+    hav_stranded_deadlock,             rates rise "more gradually" than the runs', which the strict reading
+    hav_stranded_livelock              cannot, as it strands every HAV of a run stopped before the second
+                                       hand-out), with the cluster-adjusted 95 % intervals
     path_deviation, avg_speed          per run the mean over HAVs, then the mean over runs
     jackknife_runs, collision_runs,    share of runs with at least one such event (the tables print the
     chain_collision_runs               counts, *_run_count: a single run in thousands must not round to 0)
 
 Written to DIR/report/: cells.csv and cells.parquet (that table), runs.parquet (one row per run),
 havs.parquet (one row per HAV), and PNG figures (`pj_studies.figures`); avoid-jack adds comparison.csv
-(against the paper's Table "Comparison to Avoid-Jack"), params adds optima.csv.
+(against the paper's Table "Comparison to Avoid-Jack"), swarm adds paper_claims.csv (the paper's section 5.5
+statement by statement, `pj_studies.paper_swarm`), params adds optima.csv.
 """
 
 from __future__ import annotations
@@ -37,6 +43,7 @@ import pandas as pd
 from pj_studies import figures as figs
 from pj_studies import validation
 from pj_studies.loading import load_study
+from pj_studies.paper_swarm import format_claims, swarm_claims
 from pj_studies.stats import paired_outcomes
 from pj_studies.studies import describe_optima
 from pj_studies.tables import (
@@ -108,6 +115,12 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
         files.append(out / "comparison.csv")
         sections.append("Comparison to Avoid-Jack (paper Table; task completion = success):\n"
                         + format_comparison(comparison))
+    if data.study == "swarm":
+        claims = swarm_claims(cells, data.runs, havs, design.max_steps)
+        claims.to_csv(out / "paper_claims.csv", index=False)
+        files.append(out / "paper_claims.csv")
+        sections.append("The paper's section 5.5, statement by statement (pj_studies.paper_swarm):\n"
+                        + format_claims(claims))
     if data.study == "params" and "optima" in data.extra:
         optima = data.extra["optima"]
         optima.to_csv(out / "optima.csv", index=False)

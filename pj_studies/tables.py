@@ -55,14 +55,24 @@ def cell_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
             record[outcome] = k / n if n else math.nan
             record[f"{outcome}_lo"], record[f"{outcome}_hi"] = float(low), float(high)
         affected = finished["affected_fraction"].to_numpy(dtype=float)
+        stranded_per_run = np.array([_stranded_fraction(reached) for reached in finished["hav_reached"]], dtype=float)
         for outcome in ("deadlock", "livelock"):
             is_outcome = (finished["outcome"] == outcome).to_numpy()
             mean, low, high = clustered_share_interval(np.where(is_outcome, affected, 0.0), finished["n_havs"])
             record[f"hav_{outcome}"], record[f"hav_{outcome}_lo"], record[f"hav_{outcome}_hi"] = mean, low, high
             record[f"affected_in_{outcome}ed"] = float(affected[is_outcome].mean()) if is_outcome.any() else math.nan
-            stranded = [_stranded_fraction(reached) for reached in finished["hav_reached"][is_outcome]]
-            record[f"stranded_in_{outcome}ed"] = float(np.mean(stranded)) if stranded else math.nan
+            stranded = stranded_per_run[is_outcome]
+            _, low, high = clustered_share_interval(stranded, finished["n_havs"][is_outcome]) if stranded.size \
+                else (math.nan, math.nan, math.nan)
+            record[f"stranded_in_{outcome}ed"] = float(stranded.mean()) if stranded.size else math.nan
+            record[f"stranded_in_{outcome}ed_lo"], record[f"stranded_in_{outcome}ed_hi"] = low, high
+            mean, low, high = clustered_share_interval(np.where(is_outcome, stranded_per_run, 0.0),
+                                                       finished["n_havs"])
+            record[f"hav_stranded_{outcome}"] = mean
+            record[f"hav_stranded_{outcome}_lo"], record[f"hav_stranded_{outcome}_hi"] = low, high
         record["hav_success"] = 1.0 - record["hav_deadlock"] - record["hav_livelock"] if n else math.nan
+        record["hav_stranded_success"] = (1.0 - record["hav_stranded_deadlock"] - record["hav_stranded_livelock"]
+                                          if n else math.nan)
         record["path_deviation"] = float(finished["mean_path_deviation"].mean()) if n else math.nan
         record["avg_speed"] = float(finished["mean_avg_speed"].mean()) if n else math.nan
         for event in ("jackknife", "collision", "chain_collision"):
