@@ -102,6 +102,7 @@ def swarm_claims(cells: pd.DataFrame, runs: pd.DataFrame, havs: pd.DataFrame, ma
         _deviation_tail(havs),
         _trend(cells, "avg_speed", "n_havs", False, "Mean average speed decreases with increasing swarm size"),
         _trend(cells, "avg_speed", "density", False, "Mean average speed decreases with increasing collision density"),
+        _slow_hardest_cell(havs),
         _safety(cells),
     ]
     return pd.DataFrame([claim.__dict__ for claim in claims])
@@ -269,6 +270,25 @@ def _deviation_tail(havs: pd.DataFrame) -> Claim:
                 f"{int((values > 10).sum())} of {values.size:,} HAVs above 10x")
     same_order = abs(math.log10(top / PAPER_MAX_DEVIATION)) <= 0.5
     return Claim("deviation_tail", paper, measured, "holds" if same_order else "does not hold")
+
+
+def _slow_hardest_cell(havs: pd.DataFrame) -> Claim:
+    n, density = PAPER_HARDEST_CELL["n_havs"], PAPER_HARDEST_CELL["density"]
+    paper = (f"At the largest N_H and highest rho the average-speed distribution concentrates at low speeds "
+             f"(verdict: more than half of the HAVs of N_H = {n}, rho = {100 * density:g} % below half the "
+             "study's top speed, its 95th percentile of per-HAV average speeds)")
+    speeds = havs["avg_speed"].to_numpy(dtype=float) if "avg_speed" in havs else np.array([])
+    if not np.isfinite(speeds).any():
+        return Claim("slow_hardest_cell", paper, "no per-HAV average speed", "undecided")
+    cell = havs[(havs["n_havs"] == n) & np.isclose(havs["density"], density)]
+    if cell.empty:
+        return Claim("slow_hardest_cell", paper, "the cell is not in this grid", "undecided")
+    half = 0.5 * float(np.nanquantile(speeds, 0.95))
+    slow = cell["avg_speed"].to_numpy(dtype=float) < half
+    low, high = wilson_interval(int(slow.sum()), slow.size)
+    measured = (f"{100 * slow.mean():.1f} % [{100 * low:.1f}, {100 * high:.1f}] of its {slow.size:,} HAVs below "
+                f"{half:.2f} m/s (HAVs as trials: the interval is too narrow by the runs' clustering)")
+    return Claim("slow_hardest_cell", paper, measured, "holds" if slow.mean() > 0.5 else "does not hold")
 
 
 def _safety(cells: pd.DataFrame) -> Claim:

@@ -75,6 +75,13 @@ def _runs(cells: pd.DataFrame, late: int = 0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _havs(deviations, hardest_speeds) -> pd.DataFrame:
+    """HAV rows: `deviations` at N_H = 2, ρ = 5 % driving at 4 m/s, and the hardest cell's speeds."""
+    easy = pd.DataFrame({"n_havs": 2, "density": 0.05, "path_deviation": deviations, "avg_speed": 4.0})
+    hard = pd.DataFrame({"n_havs": 20, "density": 0.25, "path_deviation": 1.0, "avg_speed": hardest_speeds})
+    return pd.concat([easy, hard], ignore_index=True)
+
+
 def _verdicts(claims: pd.DataFrame) -> dict[str, str]:
     return dict(zip(claims["key"], claims["verdict"], strict=True))
 
@@ -90,7 +97,7 @@ def test_a_study_like_the_paper_holds_every_statement():
     for outcome in ("deadlock", "livelock"):
         cells[f"hav_stranded_{outcome}"] = cells[outcome] * cells[f"stranded_in_{outcome}ed"]
     runs = _runs(cells, late=1)
-    havs = pd.DataFrame({"path_deviation": [1.0, 1.2, 300.0]})
+    havs = _havs([1.0, 1.2, 300.0], hardest_speeds=[0.5, 0.8, 3.9])
     verdicts = _verdicts(swarm_claims(cells, runs, havs, max_steps=20_000))
     assert {k: v for k, v in verdicts.items() if v != "holds"} == {}
 
@@ -101,12 +108,12 @@ def test_the_opposite_study_does_not_hold_them():
                    stranded=0.45)
     cells.loc[0, "collision_run_count"] = 1
     runs = _runs(cells, late=20)
-    havs = pd.DataFrame({"path_deviation": [1.0, 2.0]})
+    havs = _havs([1.0, 2.0], hardest_speeds=[3.5, 3.8, 1.0])
     verdicts = _verdicts(swarm_claims(cells, runs, havs, max_steps=20_000))
     for key in ("deadlock_over_n_havs", "deadlock_over_density", "livelock_over_n_havs", "livelock_over_density",
                 "cap_livelocks", "hav_level_over_n_havs", "hardest_cell_deadlock", "hardest_cell_livelock",
                 "path_deviation_over_n_havs", "path_deviation_over_density", "deviation_floor", "deviation_tail",
-                "avg_speed_over_n_havs", "avg_speed_over_density", "safety"):
+                "avg_speed_over_n_havs", "avg_speed_over_density", "slow_hardest_cell", "safety"):
         assert verdicts[key] == "does not hold", key
     assert verdicts["shift_to_livelock"] == "undecided"  # every cell has successes
 
@@ -115,9 +122,10 @@ def test_a_study_that_cannot_say_is_undecided():
     cells = _cells(deadlock=lambda i, j: 0.1, livelock=lambda i, j: 0.1, path_deviation=lambda i, j: 2.0,
                    avg_speed=lambda i, j: 3.0)
     cells = cells[cells["n_havs"] < 20]  # no N_H = 20 row: the paper's hardest cell is missing
-    claims = swarm_claims(cells, _runs(cells), pd.DataFrame({"path_deviation": [1.5]}), max_steps=10_000)
+    claims = swarm_claims(cells, _runs(cells), _havs([1.5], hardest_speeds=[]), max_steps=10_000)
     verdicts = _verdicts(claims)
     assert verdicts["hardest_cell_deadlock"] == verdicts["hardest_cell_livelock"] == "undecided"
+    assert verdicts["slow_hardest_cell"] == "undecided"
     assert verdicts["cap_livelocks"] == "undecided"  # a 10,000-step cap cannot show what 20,000 changes
     assert verdicts["deadlock_over_n_havs"] == "not shown"  # flat cells: no trend either way
     assert "N_H = 10" in claims.set_index("key").loc["hardest_cell_deadlock", "measured"]
