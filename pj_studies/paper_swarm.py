@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy.stats import norm, page_trend_test
 
-from pj_studies.stats import wilson_interval
+from pj_studies.stats import clustered_share_interval, wilson_interval
 
 SIGNIFICANCE = 0.05
 """One-sided level of the trend tests."""
@@ -284,11 +284,11 @@ def _slow_hardest_cell(havs: pd.DataFrame) -> Claim:
     if cell.empty:
         return Claim("slow_hardest_cell", paper, "the cell is not in this grid", "undecided")
     half = 0.5 * float(np.nanquantile(speeds, 0.95))
-    slow = cell["avg_speed"].to_numpy(dtype=float) < half
-    low, high = wilson_interval(int(slow.sum()), slow.size)
-    measured = (f"{100 * slow.mean():.1f} % [{100 * low:.1f}, {100 * high:.1f}] of its {slow.size:,} HAVs below "
-                f"{half:.2f} m/s (HAVs as trials: the interval is too narrow by the runs' clustering)")
-    return Claim("slow_hardest_cell", paper, measured, "holds" if slow.mean() > 0.5 else "does not hold")
+    per_run = cell.assign(slow=cell["avg_speed"] < half).groupby("run_id")["slow"].agg(["mean", "size"])
+    share, low, high = clustered_share_interval(per_run["mean"], per_run["size"])
+    measured = (f"{100 * share:.1f} % [{100 * low:.1f}, {100 * high:.1f}] of its {int(per_run['size'].sum()):,} "
+                f"HAVs below {half:.2f} m/s (runs as clusters)")
+    return Claim("slow_hardest_cell", paper, measured, "holds" if share > 0.5 else "does not hold")
 
 
 def _safety(cells: pd.DataFrame) -> Claim:

@@ -77,8 +77,10 @@ def _runs(cells: pd.DataFrame, late: int = 0) -> pd.DataFrame:
 
 def _havs(deviations, hardest_speeds) -> pd.DataFrame:
     """HAV rows: `deviations` at N_H = 2, ρ = 5 % driving at 4 m/s, and the hardest cell's speeds."""
-    easy = pd.DataFrame({"n_havs": 2, "density": 0.05, "path_deviation": deviations, "avg_speed": 4.0})
-    hard = pd.DataFrame({"n_havs": 20, "density": 0.25, "path_deviation": 1.0, "avg_speed": hardest_speeds})
+    easy = pd.DataFrame({"run_id": "easy", "n_havs": 2, "density": 0.05, "path_deviation": deviations,
+                         "avg_speed": 4.0})
+    hard = pd.DataFrame({"run_id": [f"hard{k % 2}" for k in range(len(hardest_speeds))], "n_havs": 20,
+                         "density": 0.25, "path_deviation": 1.0, "avg_speed": hardest_speeds})
     return pd.concat([easy, hard], ignore_index=True)
 
 
