@@ -7,10 +7,10 @@ STAMP := $(VENV)/.installed
 
 .PHONY: demo test test-numpy lint bench models
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip
-	$(VENV)/bin/pip install -q -e '.[dev,notebooks,dask,envs]'
+	$(VENV)/bin/pip install -q -c constraints.txt -e '.[dev,notebooks,dask,envs]'
 	touch $(STAMP)
 
 demo: $(STAMP)

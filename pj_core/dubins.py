@@ -188,29 +188,35 @@ def _advance(pose: Pose, sign: float, u: float, radius: float) -> Pose:
 
 
 def _normalized_lengths(alpha: float, beta: float, d: float) -> np.ndarray:
-    """(t, p, q) of every word, in `WORDS` order: (6, 3), NaN rows where a word is infeasible."""
-    a = np.array([alpha, -alpha])  # the problem, and its mirror image (L <-> R)
-    b = np.array([beta, -beta])
-    sa, ca, sb, cb = np.sin(a), np.cos(a), np.sin(b), np.cos(b)
-    with np.errstate(invalid="ignore"):
+    """(t, p, q) of every word, in `WORDS` order: (6, 3), NaN rows where a word is infeasible.
+
+    Two elements per word (the problem and its mirror image), so the trigonometry runs on Python floats
+    through the C library (`math`; `abs(complex(x, y))` is its hypot), not numpy's ufuncs: on CPUs with
+    AVX-512 numpy's own SIMD arctan2, arcsin and hypot differ from the C library's in the last bit, and the
+    planner's result would then depend on the machine (the compiled planner calls the C library too).
+    """
+    lengths = np.full((6, 3), np.nan)
+    for mirror, (a, b) in enumerate(((alpha, beta), (-alpha, -beta))):
+        sa, ca, sb, cb = math.sin(a), math.cos(a), math.sin(b), math.cos(b)
         # LSL (RSR mirrored): the straight joins the two left circles, length = their distance
         gap_x, gap_y = d + sa - sb, cb - ca
-        centres_ll = np.hypot(gap_x, gap_y)
-        tau_ll = np.arctan2(gap_y, gap_x)
-        lsl = np.stack([_mod2pi(-a + tau_ll), centres_ll, _mod2pi(b - tau_ll)], axis=-1)
+        centres_ll = abs(complex(gap_x, gap_y))
+        tau_ll = math.atan2(gap_y, gap_x)
+        lengths[mirror] = (_mod2pi(-a + tau_ll), centres_ll, _mod2pi(b - tau_ll))
         # LSR (RSL mirrored): an inner tangent of the left start circle and the right goal circle
         gap_x, gap_y = d + sa + sb, -ca - cb
-        centres_lr = np.hypot(gap_x, gap_y)
-        centres_lr = np.where(centres_lr >= 2 - 1e-12, np.maximum(centres_lr, 2.0), np.nan)
-        p = np.sqrt((centres_lr - 2) * (centres_lr + 2))
-        tau = np.arctan2(gap_y, gap_x) - np.arctan2(-2.0, p)
-        lsr = np.stack([_mod2pi(-a + tau), p, _mod2pi(-b + tau)], axis=-1)
+        centres_lr = abs(complex(gap_x, gap_y))
+        if centres_lr >= 2 - 1e-12:
+            centres_lr = max(centres_lr, 2.0)
+            p = math.sqrt((centres_lr - 2) * (centres_lr + 2))
+            tau = math.atan2(gap_y, gap_x) - math.atan2(-2.0, p)
+            lengths[2 + mirror] = (_mod2pi(-a + tau), p, _mod2pi(-b + tau))
         # LRL (RLR mirrored): a right circle touching both left circles
-        half_gap = np.where(centres_ll <= 4 + 1e-12, np.minimum(centres_ll / 4, 1.0), np.nan)
-        p = _mod2pi(2 * np.pi - 2 * np.arcsin(half_gap))
-        t = _mod2pi(-a + tau_ll + p / 2)
-        lrl = np.stack([t, p, _mod2pi(b - a - t + p)], axis=-1)
-    return np.concatenate([lsl, lsr, lrl])  # rows: LSL, RSR, LSR, RSL, LRL, RLR
+        if centres_ll <= 4 + 1e-12:
+            p = _mod2pi(2 * np.pi - 2 * math.asin(min(centres_ll / 4, 1.0)))
+            t = _mod2pi(-a + tau_ll + p / 2)
+            lengths[4 + mirror] = (t, p, _mod2pi(b - a - t + p))
+    return lengths  # rows: LSL, RSR, LSR, RSL, LRL, RLR
 
 
 def plan_all(start, goal, radius) -> dict[str, DubinsPath]:

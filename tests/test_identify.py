@@ -78,3 +78,17 @@ def test_the_drive_limits_the_train_below_what_an_unlimited_ramp_asks_for():
     # The 4-cart train is heavier: the same drive force lifts it more slowly; both above the 1 m/s² ramp.
     assert 1.0 < four.drive_acceleration < two.drive_acceleration < 3.0
     assert four.brake_deceleration < two.brake_deceleration  # the carts are unbraked
+
+
+def test_the_installed_mujoco_is_the_one_the_stored_identifications_were_made_with():
+    """MuJoCo 4.2 moves the physics (the stored lags and braking fail against it): make pins 4.1."""
+    from pathlib import Path
+
+    import mujoco
+
+    pinned = next(line.split("==")[1].strip() for line in
+                  (Path(__file__).parents[1] / "constraints.txt").read_text().splitlines()
+                  if line.startswith("mujoco=="))
+    assert mujoco.__version__.split(".")[:2] == pinned.split(".")[:2], (
+        f"MuJoCo {mujoco.__version__} is installed, pj_mujoco/data/ and the physics goldens are MuJoCo "
+        f"{pinned}'s: install with `make` (pip -c constraints.txt), or re-identify and regenerate the goldens")
