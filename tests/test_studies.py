@@ -362,6 +362,15 @@ def test_the_report_writes_tables_and_png_figures(tmp_path, capsys):
     # per run one of N_H HAVs is stranded in a failed run: HAV-level deadlock share = 1/3 · 1/N_H
     assert cells["hav_deadlock"].tolist() == pytest.approx([1 / 6, 1 / 6, 1 / 9, 1 / 9])
     assert cells["affected_in_deadlocked"].tolist() == pytest.approx([1 / 2, 1 / 2, 1 / 3, 1 / 3])
+    # the stranded reading: its three HAV-level shares add up to 1, its intervals hold its means
+    stranded = cells[["hav_stranded_success", "hav_stranded_deadlock", "hav_stranded_livelock"]].sum(axis=1)
+    assert stranded.tolist() == pytest.approx([1.0] * 4)
+    for outcome in ("deadlock", "livelock"):
+        mean, low, high = (cells[f"stranded_in_{outcome}ed{s}"] for s in ("", "_lo", "_hi"))
+        assert ((low <= mean) & (mean <= high)).all()
+    claims = pd.read_csv(tmp_path / "report" / "paper_claims.csv")
+    assert len(claims) == 18 and set(claims["verdict"]) <= {"holds", "does not hold", "not shown", "undecided"}
+    assert "statement by statement" in printed
     havs = pd.read_parquet(tmp_path / "report" / "havs.parquet")
     assert len(havs) == 6 * 2 * 2 + 6 * 3 * 2
     for name in ("outcomes", "failures", "path_deviation", "avg_speed"):
