@@ -1,7 +1,7 @@
 """The paper's section 5.5 (swarm performance), statement by statement, against a swarm study.
 
-Every statement of the paper's results text becomes one row of `swarm_claims`: what the paper says, what
-this study measured, and a verdict:
+The statements of the paper's results text that a study can check become the rows of `swarm_claims`: what
+the paper says, what this study measured, and a verdict:
 
     holds           the study shows it (a trend at one-sided p < 0.05; a number inside this study's 95 % interval)
     does not hold   the study shows otherwise (the opposite trend at p < 0.05; a number outside the interval)
@@ -58,8 +58,10 @@ def page_p(table: np.ndarray, increasing: bool = True) -> float:
     """One-sided p of Page's L test that the columns of `table` (blocks × ordered treatments) increase
     (decrease with `increasing=False`); nan with fewer than 2 complete blocks or 3 treatments."""
     table = np.asarray(table, dtype=float)
+    if table.ndim != 2:
+        return math.nan
     table = table[np.isfinite(table).all(axis=1)]
-    if table.ndim != 2 or table.shape[0] < 2 or table.shape[1] < 3:
+    if table.shape[0] < 2 or table.shape[1] < 3:
         return math.nan
     return float(page_trend_test(table if increasing else table[:, ::-1]).pvalue)
 
@@ -68,18 +70,19 @@ def trend_p(strata: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> float:
     """One-sided p that a share rises with a score: the Cochran–Armitage test stratified over `strata`.
 
     Each stratum is (scores x_i, events k_i, trials n_i) of its groups; per stratum T = Σ x_i (k_i − n_i p̄) and
-    Var T = p̄ (1 − p̄) (Σ n_i x_i² − (Σ n_i x_i)² / N), summed over strata, z = ΣT / √ΣVar (Mantel's extension).
+    its hypergeometric variance Var T = N / (N − 1) · p̄ (1 − p̄) (Σ n_i x_i² − (Σ n_i x_i)² / N), summed over
+    strata, z = ΣT / √ΣVar (Mantel's extension).
     nan where no stratum has variance (one group, or every group all-events or none).
     """
     statistic = variance = 0.0
     for scores, events, trials in strata:
         x, k, n = (np.asarray(a, dtype=float) for a in (scores, events, trials))
         total = n.sum()
-        if total == 0:
+        if total < 2:
             continue
         p = k.sum() / total
         statistic += float((x * (k - n * p)).sum())
-        variance += float(p * (1 - p) * ((n * x**2).sum() - (n * x).sum() ** 2 / total))
+        variance += float(total / (total - 1) * p * (1 - p) * ((n * x**2).sum() - (n * x).sum() ** 2 / total))
     if not variance > 0:
         return math.nan
     return float(norm.sf(statistic / math.sqrt(variance)))
@@ -135,7 +138,7 @@ def _means(grid: pd.DataFrame, along: str, percent: bool) -> str:
 
 
 def _trend(cells, column, along, increasing, paper) -> Claim:
-    grid = _grid(cells, column, along)
+    grid = _grid(cells, column, along).dropna()  # Page's test needs complete blocks
     symbol = _SYMBOL[along]
     p_claimed, p_opposite = page_p(grid.to_numpy(), increasing), page_p(grid.to_numpy(), not increasing)
     percent = column in ("deadlock", "livelock")
@@ -184,10 +187,13 @@ def _cap_livelocks(runs: pd.DataFrame, max_steps: int) -> Claim:
     short = PAPER_CAP_LIVELOCK["short_cap"]
     paper = (f"Raising the step cap from {short:,} to 20,000 lowered the livelocks by at most "
              f"{100 * PAPER_CAP_LIVELOCK['max_decrease']:.1f} points ({100 * PAPER_CAP_LIVELOCK['from']:.1f} to "
-             f"{100 * PAPER_CAP_LIVELOCK['to']:.1f} %), mostly by 1-2 points")
+             f"{100 * PAPER_CAP_LIVELOCK['to']:.1f} %), mostly by 1-2 points (verdict: does not hold where the "
+             "largest decrease's interval lies above 3.7 points)")
     if max_steps <= short:
         return Claim("cap_livelocks", paper, f"the study's cap is {max_steps:,} steps", "undecided")
     finished = runs[runs["outcome"] != "error"]
+    if finished.empty:
+        return Claim("cap_livelocks", paper, "no finished run", "undecided")
     # A run still going at the short cap would have been a livelock there: it ended (success or deadlock) later.
     rescued = (finished["outcome"] != "livelock") & (finished["steps"] > short)
     per_cell = finished.assign(rescued=rescued, livelock=finished["outcome"] == "livelock").groupby(
@@ -201,8 +207,8 @@ def _cap_livelocks(runs: pd.DataFrame, max_steps: int) -> Claim:
                 f"{100 * top['livelock']:.1f} %); median over the {len(per_cell)} cells "
                 f"{100 * per_cell['decrease'].median():.1f} points (a maximum over cells of "
                 f"{int(per_cell['runs'].median())} runs is biased upward against the paper's 500)")
-    inside = low <= PAPER_CAP_LIVELOCK["max_decrease"] <= high
-    return Claim("cap_livelocks", paper, measured, "holds" if inside else "does not hold")
+    above = low > PAPER_CAP_LIVELOCK["max_decrease"]  # "at most 3.7 points": one-sided
+    return Claim("cap_livelocks", paper, measured, "does not hold" if above else "holds")
 
 
 def _hav_level(cells: pd.DataFrame, along: str) -> Claim:
@@ -211,8 +217,10 @@ def _hav_level(cells: pd.DataFrame, along: str) -> Claim:
              f"rates (over {symbol})")
     cells = cells.assign(hav_failed=cells["hav_stranded_deadlock"] + cells["hav_stranded_livelock"],
                          failed=cells["deadlock"] + cells["livelock"])
-    hav, run = _grid(cells, "hav_failed", along), _grid(cells, "failed", along)
-    p = page_p(hav.to_numpy())
+    hav, run = _grid(cells, "hav_failed", along).dropna(), _grid(cells, "failed", along).dropna()
+    if hav.empty or run.empty:
+        return Claim(f"hav_level_over_{along}", paper, "no complete block", "undecided")
+    p, p_opposite = page_p(hav.to_numpy()), page_p(hav.to_numpy(), increasing=False)
     rise_hav = float(hav.mean(axis=0).iloc[-1] - hav.mean(axis=0).iloc[0])
     rise_run = float(run.mean(axis=0).iloc[-1] - run.mean(axis=0).iloc[0])
     measured = (f"HAVs stranded in failed runs, mean per {symbol}: {_means(hav, along, True)} (Page p = {p:.2g}), "
@@ -220,7 +228,11 @@ def _hav_level(cells: pd.DataFrame, along: str) -> Claim:
                 f"{100 * rise_run:.1f} points ({_means(run, along, True)})")
     if not np.isfinite(p):
         return Claim(f"hav_level_over_{along}", paper, measured, "undecided")
-    verdict = "holds" if p < SIGNIFICANCE and rise_hav < rise_run else "does not hold"
+    # "more gradually" is judged on the point estimates of the rises
+    if p_opposite < SIGNIFICANCE or rise_hav >= rise_run:
+        verdict = "does not hold"
+    else:
+        verdict = "holds" if p < SIGNIFICANCE else "not shown"
     return Claim(f"hav_level_over_{along}", paper, measured, verdict)
 
 
@@ -230,9 +242,13 @@ def _hardest_cell(cells: pd.DataFrame) -> list[Claim]:
     cell = cells[(cells["n_havs"] == n) & np.isclose(cells["density"], density)]
     for outcome in ("deadlock", "livelock"):
         paper_value = PAPER_HARDEST_CELL[f"stranded_in_{outcome}ed"]
-        paper = (f"Hardest cell (N_H = {n}, rho = {100 * density:g} %): {100 * paper_value:.0f} % of the HAVs of "
-                 f"{outcome}ed runs affected ({100 - 100 * paper_value:.0f} % still reach their goals)")
+        paper = (f"Hardest cell (N_H = {n}, rho = {100 * density:g} %): '73 % / 69 % of the HAVs still reach their "
+                 f"goals', read as {100 - 100 * paper_value:.0f} % of the HAVs of {outcome}ed runs "
+                 f"({100 * paper_value:.0f} % affected; the paper does not say which runs)")
         key = f"hardest_cell_{outcome}"
+        if cell.empty and cells.empty:
+            claims.append(Claim(key, paper, "no cells", "undecided"))
+            continue
         if cell.empty:
             hardest = cells.sort_values(["n_havs", "density"]).iloc[-1]
             claims.append(Claim(key, paper, f"not in this grid (its hardest: N_H = {int(hardest['n_havs'])}, "
@@ -252,6 +268,8 @@ def _hardest_cell(cells: pd.DataFrame) -> list[Claim]:
 
 def _deviation_floor(cells: pd.DataFrame) -> Claim:
     paper = "No cell has a mean path deviation below 1"
+    if not cells["path_deviation"].notna().any():
+        return Claim("deviation_floor", paper, "no path deviation", "undecided")
     lowest = cells.loc[cells["path_deviation"].idxmin()]
     measured = (f"lowest cell mean {lowest['path_deviation']:.3f} (N_H = {int(lowest['n_havs'])}, "
                 f"rho = {100 * lowest['density']:g} %)")
@@ -260,9 +278,10 @@ def _deviation_floor(cells: pd.DataFrame) -> Claim:
 
 def _deviation_tail(havs: pd.DataFrame) -> Claim:
     paper = (f"The path deviation's second KDE peak goes up to {PAPER_MAX_DEVIATION:g}x "
-             "(verdict: the same order of magnitude, within a factor sqrt(10))")
+             "(verdict: the same order of magnitude, within a factor sqrt(10); a maximum grows with the number "
+             "of HAVs, and the paper's grid has five times as many runs per cell)")
     values = havs["path_deviation"].to_numpy(dtype=float)
-    values = values[np.isfinite(values)]
+    values = values[np.isfinite(values) & (values > 0)]
     if values.size == 0:
         return Claim("deviation_tail", paper, "no per-HAV path deviation", "undecided")
     top = float(values.max())
@@ -288,7 +307,8 @@ def _slow_hardest_cell(havs: pd.DataFrame) -> Claim:
     share, low, high = clustered_share_interval(per_run["mean"], per_run["size"])
     measured = (f"{100 * share:.1f} % [{100 * low:.1f}, {100 * high:.1f}] of its {int(per_run['size'].sum()):,} "
                 f"HAVs below {half:.2f} m/s (runs as clusters)")
-    return Claim("slow_hardest_cell", paper, measured, "holds" if share > 0.5 else "does not hold")
+    verdict = "holds" if low > 0.5 else "does not hold" if high < 0.5 else "undecided"
+    return Claim("slow_hardest_cell", paper, measured, verdict)
 
 
 def _safety(cells: pd.DataFrame) -> Claim:

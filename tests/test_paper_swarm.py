@@ -21,18 +21,19 @@ def test_page_p_sees_the_claimed_order_and_not_its_reverse():
     assert page_p(np.tile(np.arange(5.0), (3, 1))[:, ::-1]) == pytest.approx(1.0)  # a strict decrease
     assert math.isnan(page_p(rising[:1]))  # one block
     assert math.isnan(page_p(rising[:, :2]))  # two treatments
+    assert math.isnan(page_p(rising[0]))  # not a table
 
 
 def test_trend_p_is_the_cochran_armitage_test():
-    """Unstratified, z² = N r² (r: Pearson's correlation of score and event over the N trials)."""
+    """Unstratified, z² = (N − 1) r² (r: Pearson's correlation of score and event over the N trials)."""
     scores, events, trials = np.array([0.0, 1.0, 2.0]), np.array([2, 5, 8]), np.array([10, 12, 11])
     x = np.repeat(scores, trials)
     y = np.concatenate([np.r_[np.ones(k), np.zeros(n - k)] for k, n in zip(events, trials, strict=True)])
     r = np.corrcoef(x, y)[0, 1]
     from scipy.stats import norm
 
-    assert trend_p([(scores, events, trials)]) == pytest.approx(norm.sf(math.sqrt(len(x)) * r), rel=1e-12)
-    assert trend_p([(-scores, events, trials)]) == pytest.approx(1 - norm.sf(math.sqrt(len(x)) * r), rel=1e-12)
+    assert trend_p([(scores, events, trials)]) == pytest.approx(norm.sf(math.sqrt(len(x) - 1) * r), rel=1e-12)
+    assert trend_p([(-scores, events, trials)]) == pytest.approx(1 - norm.sf(math.sqrt(len(x) - 1) * r), rel=1e-12)
     assert math.isnan(trend_p([(scores[:1], events[:1], trials[:1])]))
 
 
@@ -79,7 +80,7 @@ def _havs(deviations, hardest_speeds) -> pd.DataFrame:
     """HAV rows: `deviations` at N_H = 2, ρ = 5 % driving at 4 m/s, and the hardest cell's speeds."""
     easy = pd.DataFrame({"run_id": "easy", "n_havs": 2, "density": 0.05, "path_deviation": deviations,
                          "avg_speed": 4.0})
-    hard = pd.DataFrame({"run_id": [f"hard{k % 2}" for k in range(len(hardest_speeds))], "n_havs": 20,
+    hard = pd.DataFrame({"run_id": [f"hard{k % 20}" for k in range(len(hardest_speeds))], "n_havs": 20,
                          "density": 0.25, "path_deviation": 1.0, "avg_speed": hardest_speeds})
     return pd.concat([easy, hard], ignore_index=True)
 
@@ -99,7 +100,7 @@ def test_a_study_like_the_paper_holds_every_statement():
     for outcome in ("deadlock", "livelock"):
         cells[f"hav_stranded_{outcome}"] = cells[outcome] * cells[f"stranded_in_{outcome}ed"]
     runs = _runs(cells, late=1)
-    havs = _havs([1.0, 1.2, 300.0], hardest_speeds=[0.5, 0.8, 3.9])
+    havs = _havs([1.0, 1.2, 300.0], hardest_speeds=[0.5, 0.8, 1.2, 3.9] * 10)
     verdicts = _verdicts(swarm_claims(cells, runs, havs, max_steps=20_000))
     assert {k: v for k, v in verdicts.items() if v != "holds"} == {}
 
@@ -110,7 +111,7 @@ def test_the_opposite_study_does_not_hold_them():
                    stranded=0.45)
     cells.loc[0, "collision_run_count"] = 1
     runs = _runs(cells, late=20)
-    havs = _havs([1.0, 2.0], hardest_speeds=[3.5, 3.8, 1.0])
+    havs = _havs([1.0, 2.0], hardest_speeds=[3.5, 3.8, 3.9, 1.0] * 10)
     verdicts = _verdicts(swarm_claims(cells, runs, havs, max_steps=20_000))
     for key in ("deadlock_over_n_havs", "deadlock_over_density", "livelock_over_n_havs", "livelock_over_density",
                 "cap_livelocks", "hav_level_over_n_havs", "hardest_cell_deadlock", "hardest_cell_livelock",
