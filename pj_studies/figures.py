@@ -63,11 +63,9 @@ def outcomes(cells: pd.DataFrame):
     """a) share of runs, b) share of HAVs affected (did not reach every goal), c) share of HAVs stranded (not at
     their current goal: the reading of the paper's Fig. b), as three bars in every N_H × ρ cell."""
     sizes, densities = _grid(cells)
-    panels = [("a) runs", "", "{}_lo", "{}_hi"),
-              ("b) HAVs affected in failed runs", "hav_", "hav_{}_lo", "hav_{}_hi")]
-    if "hav_stranded_success" in cells:
-        panels.append(("c) HAVs stranded in failed runs", "hav_stranded_", "hav_stranded_{}_lo",
-                       "hav_stranded_{}_hi"))
+    panels = (("a) runs", "", "{}_lo", "{}_hi"),
+              ("b) HAVs affected in failed runs", "hav_", "hav_{}_lo", "hav_{}_hi"),
+              ("c) HAVs stranded in failed runs", "hav_stranded_", "hav_stranded_{}_lo", "hav_stranded_{}_hi"))
     fig = _figure(max(8.0, 1.0 + 1.2 * len(panels) * len(densities)), max(3.2, 1.4 + 1.05 * len(sizes)))
     axes = fig.subplots(1, len(panels))
     for ax, (title, prefix, lo, hi) in zip(axes, panels, strict=True):

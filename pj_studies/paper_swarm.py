@@ -121,6 +121,13 @@ def format_claims(claims: pd.DataFrame) -> str:
 _SYMBOL = {"n_havs": "N_H", "density": "rho"}
 
 
+def _trend_verdict(p_claimed: float, p_opposite: float) -> str:
+    """holds (the claimed direction at p < 0.05), does not hold (the opposite at p < 0.05), else not shown."""
+    if p_claimed < SIGNIFICANCE:
+        return "holds"
+    return "does not hold" if p_opposite < SIGNIFICANCE else "not shown"
+
+
 def _grid(cells: pd.DataFrame, column: str, along: str) -> pd.DataFrame:
     """Cell values of `column` as blocks × treatments, the treatments being the values of `along`, sorted."""
     blocks = "density" if along == "n_havs" else "n_havs"
@@ -147,13 +154,9 @@ def _trend(cells, column, along, increasing, paper) -> Claim:
                 f"{grid.shape[1]} {symbol} values)")
     if not np.isfinite(p_claimed):
         return Claim(f"{column}_over_{along}", paper, f"fewer than 2 blocks or 3 {symbol} values", "undecided")
-    if p_claimed < SIGNIFICANCE:
-        verdict = "holds"
-    elif p_opposite < SIGNIFICANCE:
-        verdict = "does not hold"
+    verdict = _trend_verdict(p_claimed, p_opposite)
+    if verdict == "does not hold":
         measured += f"; the opposite: p = {p_opposite:.2g}"
-    else:
-        verdict = "not shown"
     return Claim(f"{column}_over_{along}", paper, measured, verdict)
 
 
@@ -179,8 +182,7 @@ def _shift_to_livelock(cells: pd.DataFrame, runs: pd.DataFrame) -> Claim:
                 + f"; Cochran-Armitage over log N_H, stratified by rho: p = {p_up:.2g}")
     if not np.isfinite(p_up):
         return Claim("shift_to_livelock", paper, measured, "undecided")
-    verdict = "holds" if p_up < SIGNIFICANCE else "does not hold" if p_down < SIGNIFICANCE else "not shown"
-    return Claim("shift_to_livelock", paper, measured, verdict)
+    return Claim("shift_to_livelock", paper, measured, _trend_verdict(p_up, p_down))
 
 
 def _cap_livelocks(runs: pd.DataFrame, max_steps: int) -> Claim:
@@ -229,10 +231,7 @@ def _hav_level(cells: pd.DataFrame, along: str) -> Claim:
     if not np.isfinite(p):
         return Claim(f"hav_level_over_{along}", paper, measured, "undecided")
     # "more gradually" is judged on the point estimates of the rises
-    if p_opposite < SIGNIFICANCE or rise_hav >= rise_run:
-        verdict = "does not hold"
-    else:
-        verdict = "holds" if p < SIGNIFICANCE else "not shown"
+    verdict = "does not hold" if rise_hav >= rise_run else _trend_verdict(p, p_opposite)
     return Claim(f"hav_level_over_{along}", paper, measured, verdict)
 
 
