@@ -171,6 +171,7 @@ def test_without_numba_install_leaves_the_numpy_path(monkeypatch):
 
 @needs_numba
 def test_install_puts_the_plugin_into_pj_cores_seam(monkeypatch):
+    monkeypatch.setenv(acceleration.ENVIRONMENT, "auto")  # `make test-numpy` runs the suite under PJ_KERNELS=numpy
     monkeypatch.setattr(acceleration, "_installed", None)
     assert plugin.install() is True and acceleration.kernels() is plugin
     assert plugin.install() is True and acceleration.kernels() is plugin  # again: the same
