@@ -9,9 +9,10 @@ script that uses pj_core alone runs the numpy reference unless it installs the k
     pj_kernels.install()
 
 The hot paths ask `kernels()` when they are built (a twin, a judge, a controller) or called (a Dubins plan, a
-path's samples, the command checks, the Fréchet distance, the physical controller's articulation prediction).
+path's samples, the command checks, the Fréchet distance, the physical controller's articulation prediction, the
+command shaper's ramp over a control step).
 What it returns does the numpy code's arithmetic in its order (the contract `pj_kernels.plugin` fulfils): `step`,
-`judge`, `commands_within`, `sample_path`, `dubins_plan`, `discrete_frechet`, `jackknife_rollout` and
+`judge`, `commands_within`, `sample_path`, `dubins_plan`, `discrete_frechet`, `jackknife_rollout`, `ramp_commands` and
 `compiled_decide(controller)` (a `CompiledDecide` or None where the compiled control step does not apply).
 
 Which path runs: the environment variable PJ_KERNELS, read at each `kernels()` call: "auto" (default: the

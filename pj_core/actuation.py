@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pj_core import acceleration
 from pj_core.checks import is_finite_number, require
 
 
@@ -159,6 +160,28 @@ class CommandShaper:
         self.phi_rate = rate
         self.phi = self.phi + dphi
         return self.speed, self.phi
+
+    def ramp(self, v_ref, phi_ref, dt: float, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """`steps` calls of `step` with (v_ref, φ_ref) held, for a fleet shaper: (steps, H) v_cmd and φ_cmd, one
+        row per physics step (the split physics model's control sequence of one control step).
+
+        The compiled kernel where installed (`pj_core.acceleration`, `ramp_commands`), the same arithmetic.
+        """
+        if np.ndim(self.speed) != 1:
+            raise ValueError("CommandShaper.ramp needs a fleet shaper (limits given as a sequence, one per vehicle)")
+        kernels = acceleration.kernels()
+        if kernels is None:
+            shaped = [self.step(v_ref, phi_ref, dt) for _ in range(steps)]
+            return np.array([s[0] for s in shaped]), np.array([s[1] for s in shaped])
+        n = len(self.speed)
+        speeds, steerings = np.empty((steps, n)), np.empty((steps, n))
+        # fresh arrays, advanced in place (a caller may hold the ones `step` returned)
+        self.speed, self.phi, self.phi_rate = (np.array(a, dtype=float) for a in (self.speed, self.phi, self.phi_rate))
+        kernels.ramp_commands(np.asarray(v_ref, dtype=float), np.asarray(phi_ref, dtype=float), float(dt), steps,
+                              self.top_speed, np.broadcast_to(self.phi_max, (n,)), self.acceleration,
+                              self.deceleration, self.steering_rate, self.steering_acceleration,
+                              self.speed, self.phi, self.phi_rate, speeds, steerings)
+        return speeds, steerings
 
 
 def delay_steps(delay, dt: float) -> np.ndarray:

@@ -11,6 +11,7 @@ small numpy calls:
     select        Algorithm 1's argmax, the danger re-check, the fallback grid action
     step          one exact step of eq. 1-2 (kinematics.step)
     judge         jackknife state, footprint overlaps, arrival (RunMonitor.judge)
+    ramp_commands     the command shaper's rate limits over a control step's physics steps (CommandShaper.ramp)
     discrete_frechet   the discrete Fréchet distance (pj_core.divergence.discrete_frechet)
 
 Bit for bit: every kernel does the reference's floating-point operations in the reference's order, so
@@ -920,3 +921,36 @@ def jackknife_rollout(start, scaled, turn, bound, valid):
                         hit = True
             exceeded[i, a] = hit
     return exceeded
+
+
+# -- the command shaper ------------------------------------------------------------------------------
+@_jit
+def ramp_commands(v_ref, phi_ref, dt, steps, top_speed, phi_max, acceleration, deceleration, steering_rate,
+                  steering_acceleration, speed, phi, phi_rate, out_speed, out_phi):
+    """`steps` calls of pj_core.actuation.CommandShaper.step for (H,) references held, per vehicle.
+
+    Limits and phi_max are (H,); speed, phi, phi_rate (H,) the shaper's state, advanced in place; out_speed,
+    out_phi (steps, H) take v_cmd and φ_cmd after each step. np.clip(x, lo, hi) is min(max(x, lo), hi).
+    """
+    for i in range(v_ref.shape[0]):
+        v_target = min(max(v_ref[i], 0.0), top_speed[i])
+        phi_target = min(max(phi_ref[i], -phi_max[i]), phi_max[i])
+        v, angle, rate_now = speed[i], phi[i], phi_rate[i]
+        up, down = acceleration[i] * dt, -deceleration[i] * dt
+        max_dphi = steering_rate[i] * dt
+        limited = math.isfinite(steering_acceleration[i])
+        max_drate = steering_acceleration[i] * dt if limited else 1.0
+        for k in range(steps):
+            v = v + min(max(v_target - v, down), up)
+            error = phi_target - angle
+            dphi = min(max(error, -max_dphi), max_dphi)
+            rate = dphi / dt
+            if limited:
+                brake = max_drate * (math.sqrt(0.25 + 2 * abs(error) / (max_drate * dt)) - 0.5)
+                wanted = math.copysign(min(min(abs(error) / dt, steering_rate[i]), brake), error)
+                rate = rate_now + min(max(wanted - rate_now, -max_drate), max_drate)
+                dphi = rate * dt
+            rate_now = rate
+            angle = angle + dphi
+            out_speed[k, i], out_phi[k, i] = v, angle
+        speed[i], phi[i], phi_rate[i] = v, angle, rate_now

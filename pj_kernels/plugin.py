@@ -18,12 +18,13 @@ from pj_kernels.kernels import (
     jackknife_rollout,
     judge,
     numba,
+    ramp_commands,
     sample_path,
     step,
 )
 
 __all__ = ["commands_within", "compiled_decide", "discrete_frechet", "dubins_plan", "install", "jackknife_rollout",
-           "judge", "sample_path", "step"]
+           "judge", "ramp_commands", "sample_path", "step"]
 
 
 def compiled_decide(controller) -> compiled.CompiledDecide | None:

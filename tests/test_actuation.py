@@ -73,3 +73,15 @@ def test_the_shaper_ramps_up_at_the_acceleration_and_down_at_the_deceleration():
     for _ in range(100):
         speed, _ = symmetric.step(0.0, 0.0, 0.01)
     assert speed == pytest.approx(3.0)
+
+
+def test_the_ramp_needs_a_fleet_shaper_and_is_the_step_loop():
+    single = CommandShaper(ActuatorModel(top_speed=4.0, acceleration=1.0), phi_max=0.8)
+    with pytest.raises(ValueError, match="CommandShaper.ramp needs a fleet shaper"):
+        single.ramp(1.0, 0.0, 0.01, 5)
+    fleet = CommandShaper([ActuatorModel(top_speed=4.0, acceleration=1.0)] * 2, phi_max=0.8)
+    speeds, steerings = fleet.ramp(np.array([4.0, 0.0]), np.array([0.3, -0.3]), 0.01, 5)
+    assert speeds.shape == steerings.shape == (5, 2)
+    np.testing.assert_allclose(speeds[:, 0], 0.01 * np.arange(1, 6))  # 1 m/s² for 5 steps of 10 ms
+    np.testing.assert_array_equal(speeds[:, 1], 0.0)
+    np.testing.assert_allclose(steerings[-1], [0.3, -0.3])  # no steering-rate limit: on target at once

@@ -288,3 +288,36 @@ def test_the_compiled_articulation_prediction_is_the_numpy_one(monkeypatch):
         np.testing.assert_array_equal(results["compiled"], results["numpy"])
         dangers.extend(results["numpy"].ravel().tolist())
     assert 0.05 < np.mean(dangers) < 0.95  # both verdicts occur: the comparison means something
+
+
+@needs_numba
+def test_the_compiled_command_ramp_is_the_shapers_step_loop(monkeypatch):
+    # CommandShaper.ramp (the split physics model's control sequence) against `steps` calls of `step`, on random
+    # fleets: some vehicles with a steering-acceleration limit, some without, references beyond the limits.
+    from pj_core.actuation import ActuatorModel, CommandShaper
+
+    rng = np.random.default_rng(5)
+    limited_seen = unlimited_seen = 0
+    for _ in range(20):
+        n = int(rng.integers(1, 8))
+        limits = [ActuatorModel(top_speed=float(rng.uniform(2, 6)), acceleration=float(rng.uniform(0.3, 2)),
+                                deceleration=float(rng.choice([rng.uniform(0.5, 4), math.inf])),
+                                steering_rate=float(rng.uniform(0.2, 1.5)),
+                                steering_acceleration=float(rng.choice([rng.uniform(0.5, 8), math.inf])))
+                  for _ in range(n)]
+        limited_seen += sum(math.isfinite(lim.steering_acceleration) for lim in limits)
+        unlimited_seen += sum(not math.isfinite(lim.steering_acceleration) for lim in limits)
+        shapers = {}
+        for path in ("numpy", "compiled"):
+            monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+            shaper = CommandShaper(limits, phi_max=rng.uniform(0.5, 0.8, n) if n % 2 else 0.7)
+            rows = []
+            references = np.random.default_rng(n)
+            for _ in range(30):  # control steps, each a new reference held for 5 physics steps
+                v_ref, phi_ref = references.uniform(-1, 7, n), references.uniform(-1, 1, n)
+                rows.append(np.concatenate(shaper.ramp(v_ref, phi_ref, 0.01, 5)))
+            shapers[path] = (np.array(rows), shaper)
+        np.testing.assert_array_equal(shapers["compiled"][0], shapers["numpy"][0])
+        for state in ("speed", "phi", "phi_rate"):
+            np.testing.assert_array_equal(getattr(shapers["compiled"][1], state), getattr(shapers["numpy"][1], state))
+    assert limited_seen and unlimited_seen
