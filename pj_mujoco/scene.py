@@ -278,10 +278,9 @@ class PhysicsScene:
         samples. Returns the physics step count after it."""
         timestep = self.physics.timestep
         if self.split is not None:
-            commands = [shaper.step(speed, steering, timestep) for _ in range(self.substeps)]
+            speeds, steerings = shaper.ramp(speed, steering, timestep, self.substeps)
             samples = [j for j in range(1, self.substeps + 1) if (physics_steps + j) % self.sample_every == 0]
-            readings = self.split.advance(np.array([c[0] for c in commands]), np.array([c[1] for c in commands]),
-                                          samples)
+            readings = self.split.advance(speeds, steerings, samples)
             for rear_axles, yaws in readings:
                 self._place(sensed, rear_axles, yaws)
             return physics_steps + self.substeps
