@@ -16,7 +16,9 @@ step), recording what the scene reads after each substep:
 A record after substep k holds the derived fields of the state before it (as mj_step leaves them), which is
 what the fleet model's loop reads: its brake pedal in substep k comes from the rim speed of the state before
 substep k − 1, and its sample after j substeps from mj_kinematics at that state (record j). The state at the
-end of the control step is brought up to date with one `Batch.forward` to the position stage.
+end of the control step is read by `mj_kinematics` on one MjData per vehicle from the batch's qpos rows: the
+same xmat and site_xpos a forward pass would give (mj_fwdPosition starts with mj_kinematics), at a quarter of
+its cost (it skips collision detection and the constraints).
 
 The brake pedal is feedback inside the control step. The rollout takes the first substep's pedal from the
 last reading and assumes 0 after it, then checks that assumption against the recorded rim speeds; a batch
@@ -25,9 +27,12 @@ back) and stepped one substep at a time with the pedal computed from each record
 Under the 1 m/s² ramp the pedal never comes on (braking.py), so that path is rare.
 
 Not bit-identical to the fleet model: MuJoCo's constraint solver sees one island per vehicle either way, but
-its sums run over other sizes and its iteration counts can differ by one in a step, which moves positions by
-~1e-14 m; closed loop that grows chaotically (docs/physics_model.md, issue 11). Open loop (replayed
-commands) the split model follows the fleet model within 1 mm (tests/test_split.py).
+each vehicle's model takes MuJoCo's own Jacobian choice for its size (mjJAC_AUTO: dense below 60 dofs, where
+the fleet model is sparse), its sums run over other sizes and its iteration counts can differ by one in a
+step. The constraint forces differ by ~1e-8 N from the first step, positions by ~1e-14 m; closed loop that
+grows chaotically (docs/physics_model.md, issue 11). Open loop (replayed commands) the split model follows
+the fleet model within 1 mm wherever the fleet model is itself reproducible to that (tests/test_split.py,
+benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~23 % less CPU per step than the sparse one.
 """
 
 from __future__ import annotations
@@ -43,11 +48,6 @@ from pj_mujoco.braking import brake_pedal
 from pj_mujoco.mjcf import fleet_spec
 from pj_mujoco.state import FleetIndex, fleet_handles
 from pj_mujoco.vehicle_spec import VehicleSpec
-
-SPARSE_FROM_NV = 60
-"""MuJoCo's mjJAC_AUTO picks sparse constraint Jacobians from this many dofs on; each vehicle's model is
-given the choice the fleet model gets, so that both run the same solver code (with each its own choice they
-differ by 1e-8 N in the constraint forces from the first step on)."""
 
 
 class _Group:
@@ -65,12 +65,26 @@ class _Group:
                 raise ValueError(f"vehicle {i}: its model's layout differs from vehicle {vehicles[0]}'s in one batch")
         self.segments = len(self.index.segment_bodies)
         self.ctrl = self.batch.bind("ctrl")
-        # Outputs bound before the first call (a field bound later reads zero until the next one).
-        self.xmat, self.site_xpos = self.batch.bind("xmat"), self.batch.bind("site_xpos")
+        # Bound before the first call (a field bound later reads zero until the next one); the rollouts record
+        # their own fields.
         self.actuator_velocity = self.batch.bind("actuator_velocity")
+        self.qpos = self.batch.bind("qpos")
         self.nu = models[0].nu
         self.brakes = self.index.brakes  # the same ids in every model of the group
         self.start = np.empty_like(self.batch.state)
+        self.models = models
+        self.kinematics = [mujoco.MjData(model) for model in models]
+        """One MjData per vehicle for reading the current state (mj_kinematics), never stepped."""
+
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """(n, nbody, 9) xmat and (n, nsite, 3) site_xpos at the current state (mj_kinematics of each qpos row)."""
+        xmat = np.empty((len(self.models), self.models[0].nbody, 9))
+        site_xpos = np.empty((len(self.models), self.models[0].nsite, 3))
+        for i, (model, data) in enumerate(zip(self.models, self.kinematics, strict=True)):
+            data.qpos[:] = self.qpos[i]
+            mujoco.mj_kinematics(model, data)
+            xmat[i], site_xpos[i] = data.xmat, data.site_xpos
+        return xmat, site_xpos
 
 
 class SplitFleet:
@@ -85,12 +99,9 @@ class SplitFleet:
                  brake_saturation: np.ndarray, brake_span: np.ndarray, name: str = "scene"):
         models = [fleet_spec([spec], [pose], [goal], timestep=timestep, name=f"{name}-v{i}").compile()
                   for i, (spec, pose, goal) in enumerate(zip(specs, poses, goals, strict=True))]
-        total_nv = sum(model.nv for model in models)
         # The fleet model's solver scale: stat.meaninertia is the mean over all its dofs.
-        meaninertia = sum(model.stat.meaninertia * model.nv for model in models) / total_nv
-        jacobian = mujoco.mjtJacobian.mjJAC_SPARSE if total_nv >= SPARSE_FROM_NV else mujoco.mjtJacobian.mjJAC_DENSE
+        meaninertia = sum(model.stat.meaninertia * model.nv for model in models) / sum(model.nv for model in models)
         for model in models:
-            model.opt.jacobian = jacobian
             model.stat.meaninertia = meaninertia
         self.models = models
         layouts: dict[tuple, list[int]] = {}
@@ -135,7 +146,7 @@ class SplitFleet:
 
     def _read_current(self) -> None:
         for group in self.groups:
-            self._store(group, group.xmat, group.site_xpos, self._axles, self._yaws)
+            self._store(group, *group.read(), self._axles, self._yaws)
 
     def rear_axles(self) -> np.ndarray:
         """(H, 2) rear axles [m] at the current state."""
@@ -192,7 +203,6 @@ class SplitFleet:
                 records = {name: np.concatenate(values, axis=1) for name, values in parts.items()}
                 rims = records["actuator_velocity"][:, :, group.index.drive[0]].T
             rim_end[vehicles] = rims[-1]
-            group.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS)
             for (axles, yaws), j in zip(sampled, samples, strict=True):
                 if j < K:
                     self._store(group, records["xmat"][:, j], records["site_xpos"][:, j], axles, yaws)
@@ -208,8 +218,9 @@ class SplitFleet:
         for group in self.groups:
             if not np.isfinite(group.batch.state).all():
                 return "NaN or inf in the MuJoCo state (qpos/qvel)"
-            fired = np.argwhere(group.batch.warning[..., 1] > 0)
-            if len(fired):
+            counts = group.batch.warning[..., 1]
+            if counts.any():
+                fired = np.argwhere(counts > 0)
                 sim, kind = (int(v) for v in fired[0])
                 return (f"MuJoCo warning {mujoco.mjtWarning(kind).name} (info {group.batch.warning[sim, kind, 0]})"
                         f" in vehicle {int(group.vehicles[sim])}")
