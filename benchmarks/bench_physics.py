@@ -64,13 +64,11 @@ def real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float
 
 
 def split_real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float, threads: int) -> float:
-    """Real-time factor of the same fleet as one model per vehicle in a mujoco.batch, 5 substeps per call."""
+    """Real-time factor of the same fleet as one model per vehicle in a mujoco.batch, 5 substeps per call (each
+    model with MuJoCo's own Jacobian choice for its size, as `pj_mujoco.split`)."""
     spec = preset(name)
     models = [mjcf.fleet_spec(spec, [pose], timestep=timestep).compile()
               for pose in mjcf.side_by_side_poses(n_vehicles, spec)]
-    for model in models:  # the fleet model's choice of Jacobian (pj_mujoco.split)
-        model.opt.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE if n_vehicles * model.nv >= 60 \
-            else mujoco.mjtJacobian.mjJAC_DENSE
     batch = mujoco_batch.Batch(models[0], n_vehicles, threads)
     batch.set_models(models)
     batch.reset()

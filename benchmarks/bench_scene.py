@@ -8,9 +8,12 @@
 Scenes: three-havs, ten-havs (2- and 4-cart tractors alternating), and ten-havs-4cart (every tractor towing
 4 carts: the issues' 10-HAV, 4-cart scene). Variants, measured side by side in one run, interleaved per scene:
 
-    fleet    one MjModel of the whole fleet, mj_step (the default, PhysicsParams())
-    split    one MjModel per vehicle on mujoco.batch, one thread (PhysicsParams(split_vehicles=True))
-    split2   the same on two threads (threads=2)
+    fleet-numpy  the fleet model with the numpy controller (PJ_KERNELS=numpy): the scene as issue 11 found it
+    fleet        one MjModel of the whole fleet, mj_step (the default, PhysicsParams())
+    split        one MjModel per vehicle on mujoco.batch, one thread (PhysicsParams(split_vehicles=True))
+    split2       the same on two threads (threads=2)
+
+All but fleet-numpy run the compiled kernels (pj_kernels, installed here as the `pj` command does).
 
 Each runs `--steps` control steps (20 Hz) with the controller; then its physics-only floor: the same
 physics (same model, same timestep, the command shaper, the brake controller and the 50 Hz sensing) driven
@@ -19,8 +22,9 @@ Reported per variant: RTF = simulated s / wall s of the run, floor = the same of
 much of the physics-only speed the closed loop keeps), cpu RTF (simulated s / CPU s of this process, all
 threads: on a loaded machine the wall figures fall with the load, the CPU ones much less), and the run's
 split into MuJoCo stepping (with shaper and sensing) and controller, and the time to log the run to Rerun
-(RTF+log: the run's RTF counting it). The machine's load average is printed
-before and after: a 2-core machine shared with other jobs gives each run only part of a core.
+(RTF+log: the run's RTF counting it). Each figure is the median of `--repeats` interleaved rounds; the
+machine's load (benchmarks/machine.py) is printed before and after: a 2-core machine shared with other jobs
+gives each run only part of a core, and its speed drifts, which RTF/floor (measured side by side) cancels.
 `--profile` adds a cProfile of one ten-havs-4cart split2 run (where the time goes).
 """
 
@@ -36,9 +40,12 @@ import time
 from pathlib import Path
 
 import numpy as np
+from machine import Machine
 
+import pj_kernels
 from pj_app import scenarios
 from pj_app.recording import write_recording
+from pj_core import acceleration
 from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
@@ -46,6 +53,7 @@ from pj_core.vehicle import HAVGeometry
 from pj_mujoco.scene import PhysicsParams, PhysicsScene
 
 VARIANTS = {
+    "fleet-numpy": {},
     "fleet": {},
     "split": {"split_vehicles": True},
     "split2": {"split_vehicles": True, "threads": 2},
@@ -63,11 +71,8 @@ def load_scene(name: str) -> Scenario:
         else scenarios.load(name)
 
 
-def load_average() -> str:
-    return " ".join(f"{v:.2f}" for v in os.getloadavg())
-
-
 def measure(scenario: Scenario, steps: int, timestep: float, variant: str) -> dict:
+    os.environ[acceleration.ENVIRONMENT] = "numpy" if variant.endswith("-numpy") else "auto"
     physics = PhysicsParams(timestep=timestep, **VARIANTS[variant])
     params = load_preset("baggage-tractor")
     speeds, steerings = [], []
@@ -119,16 +124,21 @@ def main() -> None:
     parser.add_argument("--timestep", type=float, default=PhysicsParams.timestep)
     parser.add_argument("--scenes", default="three-havs,ten-havs,ten-havs-4cart")
     parser.add_argument("--variants", default=",".join(VARIANTS))
-    parser.add_argument("--repeats", type=int, default=1, help="rounds over the variants (interleaved)")
+    parser.add_argument("--repeats", type=int, default=3, help="rounds over the variants (interleaved); medians")
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
     variants = args.variants.split(",")
     unknown = [v for v in variants if v not in VARIANTS]
     if unknown:
         parser.error(f"--variants: unknown {unknown}; known {list(VARIANTS)}")
-    print(f"timestep {args.timestep * 1e3:g} ms, {args.steps} control steps per run, cpus {os.cpu_count()}, "
-          f"load average before {load_average()}\n")
-    print(f"{'scene':>15} {'variant':>7} {'veh':>3} {'steps':>5} {'outcome':>9} {'RTF':>6} {'floor':>6} "
+    pj_kernels.install()
+    machine = Machine()
+    print(f"timestep {args.timestep * 1e3:g} ms, {args.steps} control steps per run, {args.repeats} rounds; before: "
+          f"{machine.line()}")
+    warm_up = load_scene("three-havs")
+    for variant in variants:  # numba's cache and MuJoCo's first calls, outside the figures
+        measure(warm_up, 5, args.timestep, variant)
+    print(f"{'scene':>15} {'variant':>11} {'veh':>3} {'steps':>5} {'outcome':>9} {'RTF':>6} {'floor':>6} "
           f"{'RTF/floor':>9} {'cpu RTF':>8} {'cpu floor':>9} {'physics s':>9} {'control s':>9} {'logging s':>9} "
           f"{'RTF+log':>7}")
     for name in args.scenes.split(","):
@@ -143,11 +153,11 @@ def main() -> None:
             median = {k: float(np.median([run[k] for run in runs])) for k in
                       ("rtf", "floor", "of_floor", "cpu_rtf", "cpu_floor", "physics_s", "controller_s", "logging_s",
                        "rtf_with_logging")}
-            print(f"{r['scene']:>15} {variant:>7} {r['vehicles']:>3} {r['steps']:>5} {r['outcome']:>9} "
+            print(f"{r['scene']:>15} {variant:>11} {r['vehicles']:>3} {r['steps']:>5} {r['outcome']:>9} "
                   f"{median['rtf']:>5.1f}x {median['floor']:>5.1f}x {median['of_floor']:>9.2f} "
                   f"{median['cpu_rtf']:>7.1f}x {median['cpu_floor']:>8.1f}x {median['physics_s']:>9.2f} "
                   f"{median['controller_s']:>9.2f} {median['logging_s']:>9.2f} {median['rtf_with_logging']:>6.1f}x")
-    print(f"\nload average after {load_average()}")
+    print(f"\nafter: {machine.line()}")
     if args.profile:
         profile(args.steps, args.timestep)
 

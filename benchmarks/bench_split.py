@@ -4,9 +4,10 @@
 
 Per scene: the fleet scene runs closed loop for `--steps` control steps and records its decisions; they are
 replayed open loop (`PhysicsScene.replay`) through the fleet model, through the split model, and through
-the fleet model with every tractor's start moved by 1e-12 m along x (the model's own sensitivity: what a
-last-bit difference grows to). Printed: the max rear-axle distance from the fleet replay over the run, per
-HAV, of the split model and of the perturbed fleet model, and the first step at which the split model's
+the fleet model with every tractor's start moved by 1e-12 m, four times: along +x, −x, +y and −y (the model's
+own sensitivity: what a last-bit difference grows to; which HAV a nudge sets off depends on its direction).
+Printed: the max rear-axle distance from the fleet replay over the run, per HAV, of the split model and of
+the nudged fleet model (the largest of the four nudges), and the first step at which the split model's
 worst HAV is more than 1 µm off.
 """
 
@@ -25,15 +26,20 @@ from pj_mujoco.scene import PhysicsParams, PhysicsScene
 NUDGE_M = 1e-12
 
 
-def perturbed_replay(scenario, params, speeds, steerings) -> np.ndarray:
-    """The fleet model's replay with every tractor's free joint moved by NUDGE_M along x at the start."""
+NUDGES = ((0, NUDGE_M), (0, -NUDGE_M), (1, NUDGE_M), (1, -NUDGE_M))
+"""(free-joint coordinate: 0 = x, 1 = y; the amount [m]) of each nudge."""
+
+
+def perturbed_replay(scenario, params, speeds, steerings, axis: int = 0, amount: float = NUDGE_M) -> np.ndarray:
+    """The fleet model's replay with every tractor's free joint moved by `amount` along x (axis 0) or y (1) at the
+    start."""
     scene = PhysicsScene(scenario, params)
     start = scene._start
-    tractors = [scene.model.jnt_qposadr[scene.model.body_jntadr[h.segment_bodies[0]]] for h in scene.handles]
+    tractors = [scene.model.jnt_qposadr[scene.model.body_jntadr[h.segment_bodies[0]]] + axis for h in scene.handles]
 
     def nudged():
         begun = start()
-        scene.data.qpos[tractors] += NUDGE_M
+        scene.data.qpos[tractors] += amount
         mujoco.mj_forward(scene.model, scene.data)
         return begun
 
@@ -65,13 +71,13 @@ def main() -> None:
         speeds, steerings = decisions(scenario, params, args.steps)
         fleet = PhysicsScene(scenario, params).replay(speeds, steerings)
         split = PhysicsScene(scenario, params, physics=PhysicsParams(split_vehicles=True)).replay(speeds, steerings)
-        nudged = perturbed_replay(scenario, params, speeds, steerings)
         split_error = np.linalg.norm(split - fleet, axis=-1)
-        nudged_error = np.linalg.norm(nudged - fleet, axis=-1)
+        nudged_error = np.max([np.linalg.norm(perturbed_replay(scenario, params, speeds, steerings, axis, amount)
+                                              - fleet, axis=-1) for axis, amount in NUDGES], axis=0)
         worst = int(split_error.max(axis=0).argmax())
         off = np.flatnonzero(split_error[:, worst] > 1e-6)
         print(f"{name}, {len(speeds)} steps replayed: split max {split_error.max():.3g} m; "
-              f"fleet nudged by {NUDGE_M:g} m max {nudged_error.max():.3g} m; worst HAV {worst} "
+              f"fleet nudged by ±{NUDGE_M:g} m in x or y max {nudged_error.max():.3g} m; worst HAV {worst} "
               f"> 1 µm from step {int(off[0]) if len(off) else 'never'}")
         print(f"  split vs fleet, per HAV [m]:  {split_error.max(axis=0)}")
         print(f"  nudged vs fleet, per HAV [m]: {nudged_error.max(axis=0)}")
