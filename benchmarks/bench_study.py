@@ -13,17 +13,20 @@ numpy's BLAS on its default threads and on one thread (what a study's pool worke
 over the grid N_H ∈ {2,3,5,7,10,20} × 5 densities × 500 runs, with S̄ the mean steps per run: measured in
 docs/studies.md's quick look for N_H ≤ 10 (4,153 … 11,265 steps), 16,000 assumed for N_H = 20. K = --workers,
 e = --efficiency (1.9x on 2 idle cores, docs/studies.md). CPU time, not wall time: on a loaded machine the
-wall time of one run measures the other jobs; the load average is printed.
+wall time of one run measures the other jobs; the machine's load is printed. The twin runs the compiled
+kernels where numba is installed, as the studies' workers do (PJ_KERNELS=numpy: the numpy reference).
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import time
 
+from machine import Machine
 from threadpoolctl import threadpool_limits
 
+import pj_kernels
+from pj_core import acceleration
 from pj_core.run import RunParams
 from pj_core.scenario_random import random_scenario
 from pj_core.twin import Twin
@@ -57,8 +60,12 @@ def main() -> None:
     parser.add_argument("--sizes", default="2,3,5,7,10,20,30,40")
     args = parser.parse_args()
     sizes = [int(v) for v in args.sizes.split(",")]
-    print(f"twin, torus, ρ = {args.density}, {args.seeds} scenarios x {args.steps} steps per size; "
-          f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}\n")
+    pj_kernels.install()  # as the study workers do (pj_studies.runs)
+    path = "numpy" if acceleration.kernels() is None else "compiled"
+    step_cost(sizes[0], args.density, 1, 5)  # numba's cache, outside the figures
+    machine = Machine()
+    print(f"twin ({path} kernels, PJ_KERNELS), torus, ρ = {args.density}, {args.seeds} scenarios x {args.steps} "
+          f"steps per size; before: {machine.line()}\n")
     print(f"{'N_H':>4} {'c [ms/step], BLAS default':>26} {'c [ms/step], 1 BLAS thread':>27}")
     costs = {}
     for n in sizes:
@@ -76,7 +83,7 @@ def main() -> None:
     print(f"\n15,000-run swarm grid: T_serial ≈ {serial / 3600:.1f} h, on {args.workers} workers "
           f"(e = {args.efficiency}) ≈ {parallel / 3600:.1f} h; the 8 h goal needs c reduced "
           f"{parallel / (8 * 3600):.1f}x")
-    print(f"load average after {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print(f"after: {machine.line()}")
 
 
 if __name__ == "__main__":

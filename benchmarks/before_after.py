@@ -1,0 +1,72 @@
+"""A benchmark run on an earlier commit and on this checkout, in turn, on the same machine in one call.
+
+    .venv/bin/python benchmarks/before_after.py REV [--rounds 2] -- benchmarks/bench_scene.py [its options]
+
+REV is checked out into a temporary git worktree (removed afterwards). The benchmark script is always this
+checkout's, so both sides are measured the same way; what differs is the code it imports (PYTHONPATH and the
+working directory point at each tree). The two run in turn, before, after, before, after, ... for `--rounds`
+rounds, so that a drift of the machine's speed hits both alike; each output is printed under its label, with
+the machine's load (benchmarks/machine.py) before and after the call. Compare a figure across the rounds
+before reading a difference into it: on a shared 2-core machine one round can run twice as fast as the next.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from machine import Machine
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(tree: Path, command: list[str]) -> str:
+    script = ROOT / command[0]
+    environment = {**os.environ, "PYTHONPATH": str(tree)}
+    done = subprocess.run([sys.executable, str(script), *command[1:]], cwd=tree, env=environment, text=True,
+                          capture_output=True, check=False)
+    if done.returncode:
+        raise SystemExit(f"{command[0]} failed in {tree} (exit {done.returncode}):\n{done.stderr[-2000:]}")
+    return done.stdout
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("rev", help="the earlier commit (any git revision)")
+    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("command", nargs=argparse.REMAINDER, help="-- benchmarks/SCRIPT.py [options]")
+    args = parser.parse_args()
+    command = args.command[1:] if args.command[:1] == ["--"] else args.command
+    if not command or not (ROOT / command[0]).is_file():
+        parser.error("give the benchmark after --, as a path from the repository root: -- benchmarks/bench_scene.py")
+    if args.rounds < 1:
+        parser.error(f"--rounds must be >= 1; got {args.rounds}")
+    commit = subprocess.run(["git", "rev-parse", "--short", args.rev], cwd=ROOT, text=True, capture_output=True)
+    if commit.returncode:
+        parser.error(f"REV {args.rev!r} is not a revision of this repository")
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, text=True, capture_output=True).stdout
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, text=True,
+                           capture_output=True).stdout.strip()
+    labels = {"before": f"before ({commit.stdout.strip()})",
+              "after": f"after ({head.strip()}{' + uncommitted changes' if dirty else ''})"}
+    machine = Machine()
+    print(f"{' '.join(command)}; {args.rounds} rounds, in turn; before: {machine.line()}")
+    with tempfile.TemporaryDirectory() as folder:
+        before = Path(folder) / "before"
+        subprocess.run(["git", "worktree", "add", "--detach", "--quiet", str(before), args.rev], cwd=ROOT, check=True)
+        try:
+            for round_ in range(1, args.rounds + 1):
+                for side, tree in (("before", before), ("after", ROOT)):
+                    print(f"\n=== round {round_}, {labels[side]} ===", flush=True)
+                    print(run(tree, command), end="", flush=True)
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(before)], cwd=ROOT, check=False)
+    print(f"\nafter: {machine.line()}")
+
+
+if __name__ == "__main__":
+    main()
