@@ -35,12 +35,13 @@ def run(tree: Path, command: list[str]) -> str:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+                                     usage="%(prog)s REV [--rounds N] -- benchmarks/SCRIPT.py [its options]")
     parser.add_argument("rev", help="the earlier commit (any git revision)")
     parser.add_argument("--rounds", type=int, default=2)
-    parser.add_argument("command", nargs=argparse.REMAINDER, help="-- benchmarks/SCRIPT.py [options]")
-    args = parser.parse_args()
-    command = args.command[1:] if args.command[:1] == ["--"] else args.command
+    argv = sys.argv[1:]
+    split = argv.index("--") if "--" in argv else len(argv)
+    args, command = parser.parse_args(argv[:split]), argv[split + 1:]
     if not command or not (ROOT / command[0]).is_file():
         parser.error("give the benchmark after --, as a path from the repository root: -- benchmarks/bench_scene.py")
     if args.rounds < 1:
