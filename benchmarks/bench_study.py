@@ -80,9 +80,10 @@ def main() -> None:
         return
     serial = sum(GRID_DENSITIES * GRID_RUNS * MEAN_STEPS[n] * costs[n] for n in GRID_SIZES)
     parallel = serial / (args.workers * args.efficiency)
+    goal = (f"inside issue 11's 8 h goal ({8 * 3600 / parallel:.1f}x margin)" if parallel <= 8 * 3600 else
+            f"the 8 h goal needs c reduced {parallel / (8 * 3600):.1f}x")
     print(f"\n15,000-run swarm grid: T_serial ≈ {serial / 3600:.1f} h, on {args.workers} workers "
-          f"(e = {args.efficiency}) ≈ {parallel / 3600:.1f} h; the 8 h goal needs c reduced "
-          f"{parallel / (8 * 3600):.1f}x")
+          f"(e = {args.efficiency}) ≈ {parallel / 3600:.1f} h; {goal}")
     print(f"after: {machine.line()}")
 
 
