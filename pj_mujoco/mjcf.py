@@ -915,6 +915,21 @@ def fleet_spec(
     return model
 
 
+def is_drawn_only(geom: mujoco.MjsGeom) -> bool:
+    """True for a geom that only draws: no contact either way (the visual class; not the ground plane)."""
+    return geom.contype == 0 and geom.conaffinity == 0 and geom.name != "ground"
+
+
+def drop_drawn_geoms(model: mujoco.MjSpec) -> int:
+    """Delete every drawn-only geom (`is_drawn_only`) from `model`; returns how many. The physics is unchanged
+    bit for bit (density 0, explicit inertia on every body; tests/test_mjcf.py): a model nobody renders (the
+    split physics model, `pj_mujoco.split`) steps without their kinematics."""
+    drawn = [geom for geom in model.geoms if is_drawn_only(geom)]
+    for geom in drawn:
+        model.delete(geom)
+    return len(drawn)
+
+
 def vehicle_spec_model(spec: VehicleSpec, *, timestep: float = PhysicsParams.timestep) -> mujoco.MjSpec:
     """One vehicle, named v0/..., with its rear axle at the origin heading +x, on a ground plane."""
     return fleet_spec(spec, [(0.0, 0.0, 0.0)], timestep=timestep, name="baggage_tractor")

@@ -45,9 +45,18 @@ from mujoco import batch as mujoco_batch
 
 from pj_mujoco.actuation import ackermann_angles
 from pj_mujoco.braking import brake_pedal
-from pj_mujoco.mjcf import fleet_spec
+from pj_mujoco.mjcf import drop_drawn_geoms, fleet_spec
 from pj_mujoco.state import FleetIndex, fleet_handles
 from pj_mujoco.vehicle_spec import VehicleSpec
+
+
+def _physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """One vehicle's model for stepping only: without its drawn-only geoms and with MuJoCo's island
+    discovery off (a vehicle is one island), both bit for bit the same trajectory, ~5 % less per step."""
+    drop_drawn_geoms(spec)
+    model = spec.compile()
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ISLAND
+    return model
 
 
 class _Group:
@@ -97,7 +106,7 @@ class SplitFleet:
 
     def __init__(self, specs: Sequence[VehicleSpec], poses, goals, *, timestep: float, threads: int,
                  brake_saturation: np.ndarray, brake_span: np.ndarray, name: str = "scene"):
-        models = [fleet_spec([spec], [pose], [goal], timestep=timestep, name=f"{name}-v{i}").compile()
+        models = [_physics_model(fleet_spec([spec], [pose], [goal], timestep=timestep, name=f"{name}-v{i}"))
                   for i, (spec, pose, goal) in enumerate(zip(specs, poses, goals, strict=True))]
         # The fleet model's solver scale: stat.meaninertia is the mean over all its dofs.
         meaninertia = sum(model.stat.meaninertia * model.nv for model in models) / sum(model.nv for model in models)

@@ -234,10 +234,6 @@ def test_a_fleet_has_a_camera_a_light_and_goal_markers():
     assert min(np.diff(ys)) > spec.tractor.body_size[1]  # side by side, not overlapping
 
 
-def _is_visual(geom: mujoco.MjsGeom) -> bool:
-    return geom.contype == 0 and geom.conaffinity == 0 and geom.name != "ground"
-
-
 def test_the_visual_geoms_change_nothing_in_the_physics():
     """Replay one seeded command sequence on a mixed fleet with every visual geom and with none: bit for bit."""
     def build() -> mujoco.MjSpec:
@@ -245,12 +241,11 @@ def test_the_visual_geoms_change_nothing_in_the_physics():
                                goals=[(30.0, 0.0, 0.0)] * 2)
 
     drawn, bare = build(), build()
-    visuals = [geom for geom in bare.geoms if _is_visual(geom)]
-    assert len(visuals) > 100  # tyres, hubs, the tractor's panels and frame, the carts' decks and covers
-    for geom in visuals:
-        bare.delete(geom)
+    dropped = mjcf.drop_drawn_geoms(bare)
+    assert dropped > 100  # tyres, hubs, the tractor's panels and frame, the carts' decks and covers
     models = [drawn.compile(), bare.compile()]
-    assert models[1].ngeom == models[0].ngeom - len(visuals)
+    assert models[1].ngeom == models[0].ngeom - dropped
+    assert not any(mjcf.is_drawn_only(geom) for geom in bare.geoms)
     ranges = models[0].actuator_ctrlrange
     commands = np.random.default_rng(3).uniform(ranges[:, 0], ranges[:, 1], size=(20, models[0].nu))
     trajectories = []
