@@ -7,7 +7,7 @@ Real-time factor = simulated seconds / wall seconds of `mj_step` alone (one core
 Python per step beyond the loop: the commands are set once), for 1, 3 and 10 vehicles with 2 and 4 carts
 driving a steady 12° turn at 3 m/s; beside the 4-cart fleet model, the split model of the same vehicles (one
 MjModel each, `pj_mujoco.split`) stepped by `mujoco.batch` five substeps a call on one and on two threads:
-the physics-only floors of benchmarks/bench_scene.py's variants. The load average is printed: on a shared
+the physics-only floors of benchmarks/bench_scene.py's variants. The machine's load is printed: on a shared
 2-core machine the wall figures fall with it, and the two-thread one only gains on an idle second core.
 The timestep sweep drives one 4-cart vehicle through the same turn
 (with the CommandShaper, like the tests) and reports the largest steady-state articulation error
@@ -20,16 +20,16 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import time
 
 import mujoco
 import numpy as np
+from machine import Machine
 from mujoco import batch as mujoco_batch
 
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import articulation
-from pj_mujoco import mjcf, state
+from pj_mujoco import mjcf, split, state
 from pj_mujoco.params import PhysicsParams
 from pj_mujoco.vehicle_spec import hitch_offsets, kinematic_lengths, preset, steady_state_articulation
 
@@ -65,9 +65,9 @@ def real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float
 
 def split_real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float, threads: int) -> float:
     """Real-time factor of the same fleet as one model per vehicle in a mujoco.batch, 5 substeps per call (each
-    model with MuJoCo's own Jacobian choice for its size, as `pj_mujoco.split`)."""
+    model as `pj_mujoco.split` builds it: `split.physics_model`)."""
     spec = preset(name)
-    models = [mjcf.fleet_spec(spec, [pose], timestep=timestep).compile()
+    models = [split.physics_model(mjcf.fleet_spec(spec, [pose], timestep=timestep))
               for pose in mjcf.side_by_side_poses(n_vehicles, spec)]
     batch = mujoco_batch.Batch(models[0], n_vehicles, threads)
     batch.set_models(models)
@@ -134,8 +134,9 @@ def main() -> None:
     args = parser.parse_args()
     seconds = 2.0 if args.quick else 10.0
 
+    machine = Machine()
     print(f"Real-time factors (sim s / wall s), timestep {args.timestep * 1e3:g} ms, "
-          f"{SPEED} m/s, {math.degrees(PHI):g}° turn; load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+          f"{SPEED} m/s, {math.degrees(PHI):g}° turn; before: {machine.line()}")
     print(f"{'vehicles':>8} | {'2 carts':>16} | {'4 carts':>16} | {'4 carts split':>13} | {'split 2 thr':>11}")
     for n in (1, 3, 10):
         cells = []
@@ -144,6 +145,7 @@ def main() -> None:
             cells.append(f"{rtf:7.1f}x ({iterations:.1f} it)")
         split = [f"{split_real_time_factor('baggage-4cart', n, args.timestep, seconds, t):7.1f}x" for t in (1, 2)]
         print(f"{n:>8} | {cells[0]:>16} | {cells[1]:>16} | {split[0]:>13} | {split[1]:>11}")
+    print(f"after: {machine.line()}")
 
     print(f"\nSteady-state articulation error, 4 carts, vs timestep (good: < {TOLERANCE_DEG}°, no warnings)")
     print(f"{'dt [ms]':>8} | {'max error [deg]':>15} | {'warnings':>8} | {'a_peak/a_max':>12} | "

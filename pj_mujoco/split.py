@@ -50,7 +50,7 @@ from pj_mujoco.state import FleetIndex, fleet_handles
 from pj_mujoco.vehicle_spec import VehicleSpec
 
 
-def _physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
+def physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
     """One vehicle's model for stepping only: without its drawn-only geoms and with MuJoCo's island
     discovery off (a vehicle is one island), both bit for bit the same trajectory, ~5 % less per step."""
     drop_drawn_geoms(spec)
@@ -106,7 +106,7 @@ class SplitFleet:
 
     def __init__(self, specs: Sequence[VehicleSpec], poses, goals, *, timestep: float, threads: int,
                  brake_saturation: np.ndarray, brake_span: np.ndarray, name: str = "scene"):
-        models = [_physics_model(fleet_spec([spec], [pose], [goal], timestep=timestep, name=f"{name}-v{i}"))
+        models = [physics_model(fleet_spec([spec], [pose], [goal], timestep=timestep, name=f"{name}-v{i}"))
                   for i, (spec, pose, goal) in enumerate(zip(specs, poses, goals, strict=True))]
         # The fleet model's solver scale: stat.meaninertia is the mean over all its dofs.
         meaninertia = sum(model.stat.meaninertia * model.nv for model in models) / sum(model.nv for model in models)
