@@ -37,6 +37,7 @@ class Machine:
         return spent[7] / total if total else 0.0
 
     def line(self) -> str:
+        """CPUs, the load average now and the share of CPU time stolen since the start, in one line."""
         load = " ".join(f"{v:.2f}" for v in os.getloadavg())
         steal = self.steal_share()
         stolen = "n/a" if steal is None else f"{100 * steal:.1f} %"

@@ -162,25 +162,36 @@ class CommandShaper:
         return self.speed, self.phi
 
     def ramp(self, v_ref, phi_ref, dt: float, steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """`steps` calls of `step` with (v_ref, φ_ref) held, for a fleet shaper: (steps, H) v_cmd and φ_cmd, one
-        row per physics step (the split physics model's control sequence of one control step).
+        """`steps` calls of `step` with (v_ref [m/s], φ_ref [rad]) held, dt [s] each, for a fleet shaper: (steps, H)
+        v_cmd [m/s] and φ_cmd [rad], one row per physics step (the split physics model's control sequence of one
+        control step). v_ref and φ_ref: scalars or (H,).
 
         The compiled kernel where installed (`pj_core.acceleration`, `ramp_commands`), the same arithmetic.
         """
-        if np.ndim(self.speed) != 1:
-            raise ValueError("CommandShaper.ramp needs a fleet shaper (limits given as a sequence, one per vehicle)")
+        n = np.size(self.speed) if np.ndim(self.speed) == 1 else None
+        if n is None:
+            raise ValueError("CommandShaper.ramp needs a fleet shaper (limits given as a sequence, one per vehicle); "
+                             f"got one for a single vehicle ({self.speed!r})")
+        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+            raise ValueError(f"CommandShaper.ramp steps must be an integer >= 1; got {steps!r}")
+        references = {"v_ref": v_ref, "phi_ref": phi_ref}
+        for name, value in references.items():
+            if np.ndim(value) > 1 or np.size(value) not in (1, n):
+                raise ValueError(f"CommandShaper.ramp {name} must be a scalar or ({n},), one per vehicle; "
+                                 f"got shape {np.shape(value)}")
+        v_ref, phi_ref = (np.ascontiguousarray(np.broadcast_to(np.asarray(r, dtype=float), (n,)))
+                          for r in references.values())
         kernels = acceleration.kernels()
         if kernels is None:
             shaped = [self.step(v_ref, phi_ref, dt) for _ in range(steps)]
             return np.array([s[0] for s in shaped]), np.array([s[1] for s in shaped])
-        n = len(self.speed)
         speeds, steerings = np.empty((steps, n)), np.empty((steps, n))
         # fresh arrays, advanced in place (a caller may hold the ones `step` returned)
         self.speed, self.phi, self.phi_rate = (np.array(a, dtype=float) for a in (self.speed, self.phi, self.phi_rate))
-        kernels.ramp_commands(np.asarray(v_ref, dtype=float), np.asarray(phi_ref, dtype=float), float(dt), steps,
-                              self.top_speed, np.broadcast_to(self.phi_max, (n,)), self.acceleration,
-                              self.deceleration, self.steering_rate, self.steering_acceleration,
-                              self.speed, self.phi, self.phi_rate, speeds, steerings)
+        kernels.ramp_commands(v_ref, phi_ref, float(dt), int(steps), self.top_speed,
+                              np.broadcast_to(self.phi_max, (n,)), self.acceleration, self.deceleration,
+                              self.steering_rate, self.steering_acceleration, self.speed, self.phi, self.phi_rate,
+                              speeds, steerings)
         return speeds, steerings
 
 

@@ -932,7 +932,7 @@ def ramp_commands(v_ref, phi_ref, dt, steps, top_speed, phi_max, acceleration, d
     Limits and phi_max are (H,); speed, phi, phi_rate (H,) the shaper's state, advanced in place; out_speed,
     out_phi (steps, H) take v_cmd and φ_cmd after each step. np.clip(x, lo, hi) is min(max(x, lo), hi).
     """
-    for i in range(v_ref.shape[0]):
+    for i in range(speed.shape[0]):  # every (H,) array has the fleet's length (CommandShaper.ramp checks)
         v_target = min(max(v_ref[i], 0.0), top_speed[i])
         phi_target = min(max(phi_ref[i], -phi_max[i]), phi_max[i])
         v, angle, rate_now = speed[i], phi[i], phi_rate[i]

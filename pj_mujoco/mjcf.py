@@ -916,8 +916,9 @@ def fleet_spec(
 
 
 def is_drawn_only(geom: mujoco.MjsGeom) -> bool:
-    """True for a geom that only draws: no contact either way (the visual class; not the ground plane)."""
-    return geom.contype == 0 and geom.conaffinity == 0 and geom.name != "ground"
+    """True for a geom that only draws: no contact either way (the visual class; the ground plane has
+    conaffinity 1)."""
+    return geom.contype == 0 and geom.conaffinity == 0
 
 
 def drop_drawn_geoms(model: mujoco.MjSpec) -> int:

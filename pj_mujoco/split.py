@@ -18,7 +18,8 @@ what the fleet model's loop reads: its brake pedal in substep k comes from the r
 substep k − 1, and its sample after j substeps from mj_kinematics at that state (record j). The state at the
 end of the control step is read by `mj_kinematics` on one MjData per vehicle from the batch's qpos rows: the
 same xmat and site_xpos a forward pass would give (mj_fwdPosition starts with mj_kinematics), at a quarter of
-its cost (it skips collision detection and the constraints).
+its cost (it skips collision detection and the constraints; a MuJoCo warning from the end state's contacts
+therefore shows in the next control step's rollout).
 
 The brake pedal is feedback inside the control step. The rollout takes the first substep's pedal from the
 last reading and assumes 0 after it, then checks that assumption against the recorded rim speeds; a batch
@@ -26,13 +27,15 @@ where some pedal would have come on is rewound to the start of the control step 
 back) and stepped one substep at a time with the pedal computed from each record, as the fleet model does.
 Under the 1 m/s² ramp the pedal never comes on (braking.py), so that path is rare.
 
-Not bit-identical to the fleet model: MuJoCo's constraint solver sees one island per vehicle either way, but
-each vehicle's model takes MuJoCo's own Jacobian choice for its size (mjJAC_AUTO: dense below 60 dofs, where
-the fleet model is sparse), its sums run over other sizes and its iteration counts can differ by one in a
-step. The constraint forces differ by ~1e-8 N from the first step, positions by ~1e-14 m; closed loop that
-grows chaotically (docs/physics_model.md, issue 11). Open loop (replayed commands) the split model follows
+Not bit-identical to the fleet model: the fleet model solves each vehicle as its own constraint island, a
+vehicle's own model solves it whole (one vehicle, island discovery off), but each vehicle's model takes
+MuJoCo's own Jacobian choice for its size (mjJAC_AUTO: dense below 60 dofs, where the fleet model is
+sparse), its sums run over other sizes and its iteration counts can differ by one in a step. The
+constraint forces differ by ~1e-8 N from the first step, positions by ~1e-14 m; closed loop that grows
+chaotically (docs/physics_model.md, issue 11). Open loop (replayed commands) the split model follows
 the fleet model within 1 mm wherever the fleet model is itself reproducible to that (tests/test_split.py,
-benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~23 % less CPU per step than the sparse one.
+benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~12 % less CPU per step than the sparse
+one (benchmarks/bench_split_parts.py).
 """
 
 from __future__ import annotations
@@ -51,8 +54,9 @@ from pj_mujoco.vehicle_spec import VehicleSpec
 
 
 def physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
-    """One vehicle's model for stepping only: without its drawn-only geoms and with MuJoCo's island
-    discovery off (a vehicle is one island), both bit for bit the same trajectory, ~5 % less per step."""
+    """One vehicle's model for stepping only: `spec`'s drawn-only geoms deleted (the spec is changed) and
+    MuJoCo's island discovery off (a vehicle is one island); the same trajectory bit for bit, ~5 % less CPU per
+    step (benchmarks/bench_split_parts.py)."""
     drop_drawn_geoms(spec)
     model = spec.compile()
     model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ISLAND

@@ -85,3 +85,18 @@ def test_the_ramp_needs_a_fleet_shaper_and_is_the_step_loop():
     np.testing.assert_allclose(speeds[:, 0], 0.01 * np.arange(1, 6))  # 1 m/s² for 5 steps of 10 ms
     np.testing.assert_array_equal(speeds[:, 1], 0.0)
     np.testing.assert_allclose(steerings[-1], [0.3, -0.3])  # no steering-rate limit: on target at once
+
+
+@pytest.mark.parametrize("path", ["numpy", "compiled"])
+def test_the_ramp_broadcasts_scalar_references_and_refuses_bad_ones(path, monkeypatch):
+    from pj_core import acceleration
+
+    monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+    fleet = CommandShaper([ActuatorModel(top_speed=4.0, acceleration=1.0)] * 3, phi_max=0.8)
+    speeds, _ = fleet.ramp(4.0, 0.0, 0.01, 4)
+    np.testing.assert_allclose(speeds, np.repeat(0.01 * np.arange(1, 5)[:, None], 3, axis=1))
+    with pytest.raises(ValueError, match=r"CommandShaper.ramp v_ref must be a scalar or \(3,\), one per vehicle; "
+                                         r"got shape \(2,\)"):
+        fleet.ramp(np.ones(2), 0.0, 0.01, 4)  # two references for three vehicles
+    with pytest.raises(ValueError, match="CommandShaper.ramp steps must be an integer >= 1; got 0"):
+        fleet.ramp(1.0, 0.0, 0.01, 0)
