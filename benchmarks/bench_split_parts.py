@@ -7,10 +7,11 @@ On ten-havs-4cart (ten 4-cart tractors) after 100 closed-loop control steps, tim
     end-of-step read   mj_kinematics on one MjData per vehicle (SplitFleet) vs Batch.forward to the position
                        stage (what it replaced), µs per control step
     command shaper     CommandShaper.ramp over the 5 substeps (compiled) vs 5 calls of CommandShaper.step
-    vehicle step       one 4-cart vehicle's mj_step (a seeded steering sine at 3 m/s), CPU time: MuJoCo's own
-                       Jacobian choice (dense) vs the fleet model's (sparse); and split.physics_model (drawn-only
-                       geoms dropped, island discovery off) vs the same model with them, with the largest
-                       qpos difference at the end (0 = bit for bit)
+    vehicle step       the ten vehicles' mj_step from the scene's state (one thread, the controls held), CPU
+                       µs per vehicle step: MuJoCo's own Jacobian choice (dense) vs the fleet model's
+                       (sparse); and split.physics_model (drawn-only geoms dropped, island discovery off) vs the
+                       same vehicles with them; then the largest state difference after 1,000 substeps
+                       (0 = bit for bit)
 
 Per pair the ratio B/A (or new/old); printed: the medians of each and of the ratios, and the machine's load.
 """
@@ -26,13 +27,13 @@ import mujoco
 import numpy as np
 from bench_scene import load_scene
 from machine import Machine
+from mujoco import batch as mujoco_batch
 
 import pj_kernels
 from pj_core.params import load_preset
 from pj_core.run import RunParams
-from pj_mujoco import mjcf, split
+from pj_mujoco import mjcf
 from pj_mujoco.scene import PhysicsParams, PhysicsScene
-from pj_mujoco.vehicle_spec import preset
 
 
 def per_call(function, calls: int) -> float:
@@ -43,24 +44,19 @@ def per_call(function, calls: int) -> float:
     return 1e6 * (time.perf_counter() - started) / calls
 
 
-def drive(model: mujoco.MjModel, steps: int) -> tuple[float, np.ndarray]:
-    """(CPU µs per mj_step, final qpos) of one vehicle from rest under a seeded steering sine at 3 m/s."""
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
-    handles = mjcf_handles(model)
+def batch_of(models: list[mujoco.MjModel]) -> mujoco_batch.Batch:
+    """One-thread batch of `models`, one simulation each."""
+    batch = mujoco_batch.Batch(models[0], len(models), 1)
+    batch.set_models(models)
+    return batch
+
+
+def vehicle_step(batch: mujoco_batch.Batch, state: np.ndarray, steps: int) -> float:
+    """CPU µs per vehicle per mj_step of `steps` substeps from `state` (the controls as they are)."""
+    batch.state[...] = state
     started = time.process_time()
-    for k in range(steps):
-        data.ctrl[handles[0]] = 3.0
-        data.ctrl[handles[1:]] = 0.3 * np.sin(k / 50)
-        mujoco.mj_step(model, data)
-    return 1e6 * (time.process_time() - started) / steps, data.qpos.copy()
-
-
-def mjcf_handles(model: mujoco.MjModel) -> list[int]:
-    """Actuator ids of v0's drive and its two steering servos."""
-    names = mjcf.VehicleNames(0)
-    return [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, names(part))
-            for part in ("drive", "steer_left", "steer_right")]
+    batch.rollout(steps, None, record=())
+    return 1e6 * (time.process_time() - started) / (steps * batch.nsim)
 
 
 def paired(label: str, old, new, pairs: int) -> None:
@@ -78,7 +74,7 @@ def paired(label: str, old, new, pairs: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pairs", type=int, default=20)
-    parser.add_argument("--steps", type=int, default=300, help="mj_steps per vehicle-step timing")
+    parser.add_argument("--steps", type=int, default=50, help="substeps per vehicle-step timing")
     args = parser.parse_args()
     pj_kernels.install()
     machine = Machine()
@@ -97,19 +93,33 @@ def main() -> None:
            lambda: per_call(lambda: [shaper.step(v_ref, phi_ref, 0.01) for _ in range(5)], 50),
            lambda: per_call(lambda: shaper.ramp(v_ref, phi_ref, 0.01, 5), 50), args.pairs)
 
-    vehicle = mjcf.fleet_spec([preset("baggage-4cart")], [(0.0, 0.0, 0.0)], timestep=0.01, name="v")
-    dense = vehicle.compile()
-    sparse = copy.copy(dense)
-    sparse.opt.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
-    paired("one 4-cart vehicle step (CPU): sparse vs dense Jacobian",
-           lambda: drive(sparse, args.steps)[0], lambda: drive(dense, args.steps)[0], args.pairs)
-    stripped = split.physics_model(vehicle.copy())  # the copy loses its drawn geoms
-    paired("one 4-cart vehicle step (CPU): drawn geoms vs physics_model",
-           lambda: drive(dense, args.steps)[0], lambda: drive(stripped, args.steps)[0], args.pairs)
-    same = np.abs(drive(dense, 2000)[1] - drive(stripped, 2000)[1]).max()
-    moved = np.abs(drive(dense, 2000)[1] - drive(sparse, 2000)[1]).max()
-    print(f"\nafter 2,000 steps: physics_model vs the model with drawn geoms, max |Δqpos| = {same:g}; "
-          f"dense vs sparse {moved:g}")
+    # The scene's ten vehicles from its state after 100 steps, as the split model builds them (dense Jacobian,
+    # drawn geoms dropped, island discovery off), against the fleet's sparse choice and against the models
+    # with their drawn geoms and island discovery on.
+    models, state = group.models, group.batch.state.copy()
+    sparse = [copy.copy(model) for model in models]
+    for model in sparse:
+        model.opt.jacobian = mujoco.mjtJacobian.mjJAC_SPARSE
+    drawn = []
+    for model, hav, spec in zip(models, scene.scenario.havs, scene.specs, strict=True):
+        full = mjcf.fleet_spec([spec], [hav.start], [hav.goals[0]], timestep=model.opt.timestep).compile()
+        full.stat.meaninertia = model.stat.meaninertia
+        drawn.append(full)
+    batches = {name: batch_of(group) for name, group in (("split", models), ("sparse", sparse), ("drawn", drawn))}
+    paired("vehicle step, scene state (CPU): sparse vs dense Jacobian",
+           lambda: vehicle_step(batches["sparse"], state, args.steps),
+           lambda: vehicle_step(batches["split"], state, args.steps), args.pairs)
+    paired("vehicle step, scene state (CPU): drawn geoms vs physics_model",
+           lambda: vehicle_step(batches["drawn"], state, args.steps),
+           lambda: vehicle_step(batches["split"], state, args.steps), args.pairs)
+    finals = {}
+    for name, batch in batches.items():
+        batch.state[...] = state
+        batch.rollout(1000, None, record=())
+        finals[name] = batch.state.copy()
+    print(f"\nafter 1,000 substeps from that state, max |Δ state|: physics_model vs drawn geoms "
+          f"{np.abs(finals['split'] - finals['drawn']).max():g}, dense vs sparse "
+          f"{np.abs(finals['split'] - finals['sparse']).max():g}")
     print(f"after: {machine.line()}")
 
 

@@ -34,7 +34,7 @@ sparse), its sums run over other sizes and its iteration counts can differ by on
 constraint forces differ by ~1e-8 N from the first step, positions by ~1e-14 m; closed loop that grows
 chaotically (docs/physics_model.md, issue 11). Open loop (replayed commands) the split model follows
 the fleet model within 1 mm wherever the fleet model is itself reproducible to that (tests/test_split.py,
-benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~12 % less CPU per step than the sparse
+benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~26 % less CPU per step than the sparse
 one (benchmarks/bench_split_parts.py).
 """
 
@@ -55,7 +55,7 @@ from pj_mujoco.vehicle_spec import VehicleSpec
 
 def physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
     """One vehicle's model for stepping only: `spec`'s drawn-only geoms deleted (the spec is changed) and
-    MuJoCo's island discovery off (a vehicle is one island); the same trajectory bit for bit, ~5 % less CPU per
+    MuJoCo's island discovery off (a vehicle is one island); the same trajectory bit for bit, ~6 % less CPU per
     step (benchmarks/bench_split_parts.py)."""
     drop_drawn_geoms(spec)
     model = spec.compile()
