@@ -168,10 +168,10 @@ class CommandShaper:
 
         The compiled kernel where installed (`pj_core.acceleration`, `ramp_commands`), the same arithmetic.
         """
-        n = np.size(self.speed) if np.ndim(self.speed) == 1 else None
-        if n is None:
+        if np.ndim(self.speed) != 1:
             raise ValueError("CommandShaper.ramp needs a fleet shaper (limits given as a sequence, one per vehicle); "
                              f"got one for a single vehicle ({self.speed!r})")
+        n = len(self.speed)
         if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
             raise ValueError(f"CommandShaper.ramp steps must be an integer >= 1; got {steps!r}")
         references = {"v_ref": v_ref, "phi_ref": phi_ref}
