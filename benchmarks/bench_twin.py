@@ -11,11 +11,12 @@ simulator ran at 1.95x real time; issue 2 asked for at least 100x with 10 HAVs, 
 Both control paths are timed side by side in one process, interleaved (numpy, compiled, numpy, ...) so
 that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The
 compiled path (pj_kernels, numba, installed into pj_core) is selected with PJ_KERNELS per run. Its first
-call compiles the kernels, or loads them from numba's cache: that time is printed apart and not in the figures. The
-machine's load average is printed with the table. Each run is timed in wall seconds and in this process's
-CPU seconds: on a loaded machine the wall figure includes the time spent waiting for a core, the CPU
-figure is what one core costs. OPENBLAS_NUM_THREADS defaults to 1 here (one core). `--profile` adds
-where the time goes (wall-clock timers around each part of the control step), for each path.
+call compiles the kernels, or loads them from numba's cache: that time is printed apart and not in the
+figures. The machine's load (benchmarks/machine.py) is printed with the table. Each run is timed in wall
+seconds and in this process's CPU seconds: on a loaded machine the wall figure includes the time spent
+waiting for a core, the CPU figure is what one core costs. OPENBLAS_NUM_THREADS defaults to 1 here (one
+core). `--profile` adds where the time goes (wall-clock timers around each part of the control step), for
+each path.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ import statistics
 import time
 
 import numpy as np
+from machine import Machine
 
 import pj_kernels
 from pj_core import acceleration
@@ -144,7 +146,8 @@ def main() -> None:
     for path in paths:
         note = " (compiles the kernels, or loads them from numba's cache)" if path == "compiled" else ""
         print(f"first call, {path}: {started[path]:.2f} s{note}")
-    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    machine = Machine()
+    print(f"before: {machine.line()}")
     print("x real time = simulated s / wall s (CPU s in brackets), median of the repeats")
     print(f"{'HAVs':>5} {'steps':>6} " + " ".join(f"{p + ' ms/step':>18} {p + ' x real time':>27}" for p in paths)
           + ("   compiled speed-up" if len(paths) == 2 else ""))
@@ -163,7 +166,7 @@ def main() -> None:
         if len(paths) == 2:
             line += f"   {wall[paths[0]] / wall[paths[1]]:>8.1f}x ({cpu[paths[0]] / cpu[paths[1]]:.1f}x)"
         print(line, flush=True)
-    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print(f"after: {machine.line()}")
     if args.profile:
         n = 10 if 10 in sizes else sizes[-1]
         for path in paths:
