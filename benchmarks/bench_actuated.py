@@ -3,7 +3,7 @@
     PYTHONPATH=. python benchmarks/bench_actuated.py
 
 Replay: the physics scene runs each shipped scene closed loop (baggage-tractor controller) and records its
-decisions; both twins drive the same fleet through them open loop (`pj_mujoco.replay`). Cost: closed-loop
+decisions; both twins drive the same fleet through them open loop (`pj_mujoco.harness.replay`). Cost: closed-loop
 runs of the same scenario in the ideal and in the actuated twin, no trace, wall time per control step
 (controller included; the actuated twin's own substeps reported apart).
 """
@@ -19,9 +19,9 @@ from pj_app.scenarios import load
 from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_core.twin import Twin
-from pj_mujoco.actuated import actuated_twin
-from pj_mujoco.identify import identify
-from pj_mujoco.replay import replay_errors
+from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.harness.replay import replay_errors
+from pj_mujoco.identify.actuators import identify
 
 
 def main() -> None:

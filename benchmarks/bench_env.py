@@ -33,8 +33,8 @@ from pj_core.twin import Twin
 from pj_envs.fleet import BaggageFleetEnv
 from pj_envs.session import default_params
 from pj_envs.train import BaggageTrainEnv
-from pj_mujoco.actuated import actuated_twin
-from pj_mujoco.scene import PhysicsScene
+from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.sim.scene import PhysicsScene
 
 SPEED, STEERING = 2.0, 0.2
 

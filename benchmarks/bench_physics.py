@@ -6,7 +6,7 @@
 Real-time factor = simulated seconds / wall seconds of `mj_step` alone (one core, no controller, no
 Python per step beyond the loop: the commands are set once), for 1, 3 and 10 vehicles with 2 and 4 carts
 driving a steady 12° turn at 3 m/s; beside the 4-cart fleet model, the split model of the same vehicles (one
-MjModel each, `pj_mujoco.split`) stepped by `mujoco.batch` five substeps a call on one and on two threads:
+MjModel each, `pj_mujoco.sim.split`) stepped by `mujoco.batch` five substeps a call on one and on two threads:
 the physics-only floors of benchmarks/bench_scene.py's variants. The machine's load is printed: on a shared
 2-core machine the wall figures fall with it, and the two-thread one only gains on an idle second core.
 The timestep sweep drives one 4-cart vehicle through the same turn
@@ -29,9 +29,10 @@ from mujoco import batch as mujoco_batch
 
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import articulation
-from pj_mujoco import mjcf, split, state
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.vehicle_spec import hitch_offsets, kinematic_lengths, preset, steady_state_articulation
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import hitch_offsets, kinematic_lengths, preset, steady_state_articulation
+from pj_mujoco.sim import split, state
 
 PHI = math.radians(12.0)
 SPEED = 3.0
@@ -65,7 +66,7 @@ def real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float
 
 def split_real_time_factor(name: str, n_vehicles: int, timestep: float, seconds: float, threads: int) -> float:
     """Real-time factor of the same fleet as one model per vehicle in a mujoco.batch, 5 substeps per call (each
-    model as `pj_mujoco.split` builds it: `split.physics_model`)."""
+    model as `pj_mujoco.sim.split` builds it: `split.physics_model`)."""
     spec = preset(name)
     models = [split.physics_model(mjcf.fleet_spec(spec, [pose], timestep=timestep))
               for pose in mjcf.side_by_side_poses(n_vehicles, spec)]

@@ -25,7 +25,7 @@ import rerun as rr
 
 from pj_app import recording, scenarios
 from pj_core.params import load_preset
-from pj_mujoco import compare
+from pj_mujoco.harness import compare
 from pj_mujoco.params import COMPARISON_RUN
 
 

@@ -50,7 +50,7 @@ from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
 from pj_core.vehicle import HAVGeometry
-from pj_mujoco.scene import PhysicsParams, PhysicsScene
+from pj_mujoco.sim.scene import PhysicsParams, PhysicsScene
 
 VARIANTS = {
     "fleet-numpy": {},

@@ -21,7 +21,7 @@ from bench_scene import load_scene
 
 from pj_core.params import load_preset
 from pj_core.run import RunParams
-from pj_mujoco.scene import PhysicsParams, PhysicsScene
+from pj_mujoco.sim.scene import PhysicsParams, PhysicsScene
 
 NUDGE_M = 1e-12
 

@@ -32,8 +32,8 @@ from mujoco import batch as mujoco_batch
 import pj_kernels
 from pj_core.params import load_preset
 from pj_core.run import RunParams
-from pj_mujoco import mjcf
-from pj_mujoco.scene import PhysicsParams, PhysicsScene
+from pj_mujoco.model import mjcf
+from pj_mujoco.sim.scene import PhysicsParams, PhysicsScene
 
 
 def per_call(function, calls: int) -> float:

@@ -15,7 +15,7 @@
 # # Physics vs. kinematics: one scenario in the twin and in MuJoCo
 #
 # Explores a comparison folder written by `pj compare --scenario three-havs --out DIR`
-# (pj_mujoco/compare.py). Set `PJ_COMPARISON_DIR` to the folder; the default is `out/three-havs`.
+# (pj_mujoco/harness/compare.py). Set `PJ_COMPARISON_DIR` to the folder; the default is `out/three-havs`.
 # Both runs use the same controller and parameters; the twin moves exactly as commanded, the physics
 # scene ramps the commands through its actuator limits and lets MuJoCo drive the train.
 
@@ -31,7 +31,7 @@ from IPython.display import display
 from matplotlib.figure import Figure
 
 from pj_core import divergence
-from pj_mujoco.vehicle_spec import preset
+from pj_mujoco.model.vehicle_spec import preset
 
 COMPARISON_DIR = Path(os.environ.get("PJ_COMPARISON_DIR", "out/three-havs"))
 pairs = pd.read_parquet(COMPARISON_DIR / "summary.parquet")  # one row per HAV and simulator pair

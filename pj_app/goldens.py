@@ -33,7 +33,7 @@ PINNED_PER_HAV = ("reached", "jackknife_events", "collision_events", "chain_coll
 def run_comparison():
     from pj_app import scenarios
     from pj_core.params import load_preset
-    from pj_mujoco.compare import compare
+    from pj_mujoco.harness.compare import compare
 
     return compare(scenarios.load(SCENARIO), load_preset(PARAMS), COMPARISON_RUN, context_hav=None,
                    simulators=SIMULATORS)

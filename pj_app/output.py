@@ -1,6 +1,6 @@
 """File output of a comparison: the tables, traces, run record and recording a `pj compare` leaves behind.
 
-    summary.parquet          per HAV and pair: the divergence measures (`pj_mujoco.compare`)
+    summary.parquet          per HAV and pair: the divergence measures (`pj_mujoco.harness.compare`)
     havs.parquet             per HAV: goals reached, rest overshoot and safety events per simulator
     twin_trace.parquet       the ideal twin's trace (contract: `pj_core.run`)
     actuated_trace.parquet   the actuated twin's trace, same columns (when it ran)
@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from pj_core.checks import strict_json
-from pj_mujoco.compare import Comparison
+from pj_mujoco.harness.compare import Comparison
 
 
 def write_comparison(comparison: Comparison, out: Path, recording: bool = True,

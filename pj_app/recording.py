@@ -4,7 +4,7 @@ The simulators produce traces (pj_core.run's trace format: one row per control s
 only reads them, logs static geometry once and everything that changes with `send_columns`, one call per
 entity and component (STYLE 6), and declares the blueprint once. `<sim>` is the simulator ("twin",
 "actuated", "physics"), `v<i>` the HAV (its scenario name, e.g. tug-a, is its label), `segment<j>` its
-kinematic segment (0 = truck/tractor, j = trailer j: the trace's `theta_<j>`, pj_mujoco.mjcf's
+kinematic segment (0 = truck/tractor, j = trailer j: the trace's `theta_<j>`, pj_mujoco.model.mjcf's
 `VehicleNames.segment_body`):
 
     world                                 static Transform3D   mirror y (Rerun's 2D views draw y down; the
@@ -67,7 +67,7 @@ seam it pokes out of the square instead of reappearing on the far side.
 
 Entry points: `log_run` (one simulator's run), `log_divergence`, `blueprint`, `write_recording` (a whole
 .rrd with its default blueprint, and optionally a live viewer: `Viewer`), `write_twin_recording` (a
-pj_core.run.RunResult alone) and `write_comparison_recording` (a pj_mujoco.compare.Comparison). The pure
+pj_core.run.RunResult alone) and `write_comparison_recording` (a pj_mujoco.harness.compare.Comparison). The pure
 helpers `segment_frames`, `vehicle_shapes`, `actual_motion`, `overlap_intervals`, `split_at_seam`,
 `driven_increments` and `context_image` build the arrays that are logged.
 """
@@ -453,7 +453,7 @@ def vehicle_shapes(lengths: Sequence[float], preset: str | None = None) -> list[
 def _preset_spec(preset: str | None, lengths: Sequence[float]):
     if not preset:
         return None
-    from pj_mujoco.vehicle_spec import PRESETS, kinematic_lengths  # specs only: no MuJoCo import
+    from pj_mujoco.model.vehicle_spec import PRESETS, kinematic_lengths  # specs only: no MuJoCo import
 
     spec = PRESETS.get(preset)
     if spec is None or not np.allclose(kinematic_lengths(spec), lengths):
@@ -1206,7 +1206,7 @@ def write_twin_recording(path: str | Path, scenario, result, app_id: str = "prev
 
 
 def comparison_runs(comparison, limit: float | None = None) -> list[dict[str, Any]]:
-    """`log_run` arguments of every run of a pj_mujoco.compare.Comparison (a stopped run's error with it)."""
+    """`log_run` arguments of every run of a pj_mujoco.harness.compare.Comparison (a stopped run's error with it)."""
     errors = getattr(comparison, "errors", {}) or {}
     return [twin_run(comparison.scenario, result, sim, limit=limit, error=errors.get(sim))
             for sim, result in comparison.runs.items()]
@@ -1214,7 +1214,7 @@ def comparison_runs(comparison, limit: float | None = None) -> list[dict[str, An
 
 def write_comparison_recording(path: str | Path, comparison, app_id: str = "prevent-jack", follow: int | None = 0,
                                limit: float | None = None, viewer: Viewer | None = None) -> Path:
-    """Every run of a pj_mujoco.compare.Comparison (`runs`: simulator name -> RunResult of `scenario`), its
+    """Every run of a pj_mujoco.harness.compare.Comparison (`runs`: simulator name -> RunResult of `scenario`), its
     `divergence` time series and first differing decisions in one recording, the simulators overlaid."""
     return write_recording(path, comparison_runs(comparison, limit), divergence=getattr(comparison, "divergence", None),
                            follow=follow, app_id=app_id, per_pair=getattr(comparison, "per_pair", None),

@@ -2,7 +2,7 @@
 
 `load(name_or_path)` accepts a shipped scenario name (the files in pj_app/data/scenarios: `three-havs`,
 `ten-havs`, `crossing-two`) or a path to a scenario JSON file (format: `pj_core.scenario_io`). HAVs may
-give a vehicle `preset` instead of `lengths`; its kinematic lengths come from `pj_mujoco.vehicle_spec`.
+give a vehicle `preset` instead of `lengths`; its kinematic lengths come from `pj_mujoco.model.vehicle_spec`.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from pathlib import Path
 
 from pj_core.scenario import Scenario
 from pj_core.scenario_io import load_scenario
-from pj_mujoco.vehicle_spec import kinematic_lengths, preset
+from pj_mujoco.model.vehicle_spec import kinematic_lengths, preset
 
 SCENARIO_DIR = Path(__file__).parent / "data" / "scenarios"
 """Where the shipped scenarios live (package data)."""

@@ -4,7 +4,7 @@
 
 Each frame is a mosaic of tiles, left to right and top to bottom: `fleet` (a free camera that frames
 every vehicle in each frame), then the tracking camera `v{i}/track` of every chosen vehicle in HAV order
-(it follows the train's centre of mass, `pj_mujoco.mjcf.add_tracking_camera`); `overview`, the scene's
+(it follows the train's centre of mass, `pj_mujoco.model.mjcf.add_tracking_camera`); `overview`, the scene's
 fixed camera on the starts and goals, can be chosen too. While filming, the physics run's real-time factor
 counts the rendering. The video is taken from the
 physics scene while it runs, after each control step's decision and before its physics steps, every
@@ -29,7 +29,7 @@ import numpy as np
 from pj_core.checks import require
 
 OVERVIEW = "overview"
-"""The scene's fixed camera (`pj_mujoco.mjcf`): it frames the starts and the goals."""
+"""The scene's fixed camera (`pj_mujoco.model.mjcf`): it frames the starts and the goals."""
 
 FLEET = "fleet"
 """A free camera that frames every vehicle in each frame (`PhysicsVideo.aim_at_fleet`): the overview that
@@ -109,7 +109,7 @@ def check_offscreen() -> None:
 def camera_names(selection: str, hav_names: Sequence[str]) -> list[str]:
     """The cameras of `--video-cameras`: "all" (the fleet camera and every vehicle's), or a comma-separated list
     of "fleet", "overview", HAV indices and HAV names; ValueError naming the option for anything else."""
-    from pj_mujoco.mjcf import VehicleNames
+    from pj_mujoco.model.mjcf import VehicleNames
 
     if selection.strip() == "all":
         return [FLEET] + [VehicleNames(i).camera for i in range(len(hav_names))]

@@ -1,7 +1,7 @@
 """The actuated twin: the paper's kinematics driven through the physics' actuator model and clocks (SPEC 7).
 
 The same fleet, controller and judge as the ideal twin (`pj_core.twin`), with the three clocks of the
-physics scene (`pj_mujoco.scene`):
+physics scene (`pj_mujoco.sim.scene`):
 
     substep   every `substep` (the physics timestep, 10 ms)  the command shaper ramps v_cmd, φ_cmd toward the
                                                              decision (`CommandShaper`, the scene's own), the
@@ -17,7 +17,7 @@ state, with the distance each HAV really drove (Σ v·substep), like the twin an
 the twin's columns (`v`, `phi` are the decision, not the actual values), summary["simulator"] = "actuated".
 
 The actuator models of the physical vehicles, and the physics clocks, come from pj_mujoco
-(`pj_mujoco.actuated.actuated_twin` builds this twin for a scenario); with instant `ActuatorModel()`s and
+(`pj_mujoco.harness.actuated.actuated_twin` builds this twin for a scenario); with instant `ActuatorModel()`s and
 substep = Δt, sample_rate = 1/Δt it drives the ideal twin's kinematics (tests/test_actuated_twin.py).
 """
 

@@ -9,9 +9,9 @@ physics timestep:
                                and static gain, ẏ(t) = (K·u(t − T) − y(t)) / τ, discretised exactly for u
                                held over a step: y ← y + (1 − e^(−dt/τ))·(K·u(t − T) − y)
 
-The physics scene (`pj_mujoco.scene`) uses only the shaper: there MuJoCo's servos are the lag. The
+The physics scene (`pj_mujoco.sim.scene`) uses only the shaper: there MuJoCo's servos are the lag. The
 actuated twin (`pj_core.actuated_twin`) uses both, with the lags identified from the MJCF model
-(`pj_mujoco.identify`).
+(`pj_mujoco.identify.actuators`).
 
 Symbols:
     v_ref, φ_ref   the controller's decision [m/s], [rad]
@@ -34,7 +34,7 @@ from pj_core.checks import is_finite_number, require
 @dataclass(frozen=True)
 class ActuatorModel:
     """One vehicle's actuators as the actuated twin sees them. The defaults are instant actuators (the ideal
-    twin); a physical vehicle's values come from `pj_mujoco.identify.actuator_model(preset_name)`.
+    twin); a physical vehicle's values come from `pj_mujoco.model.identified.actuator_model(preset_name)`.
 
     top_speed              v_max  [m/s]     largest speed command (inf = none)
     acceleration           a_max  [m/s²]    speed ramp of the command shaper (inf = none)

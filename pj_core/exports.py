@@ -2,7 +2,7 @@
 
     from pj_core.exports import lazy_exports
 
-    _EXPORTS = {"Twin": "pj_core.twin", "compare_simulators": "pj_mujoco.compare:compare"}
+    _EXPORTS = {"Twin": "pj_core.twin", "compare_simulators": "pj_mujoco.harness.compare:compare"}
     __getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)
 
 `from pj_core import Twin` then imports `pj_core.twin` and keeps the name in the package, so that importing one

@@ -1,7 +1,7 @@
 """The controller protocol: what any controller of the testbed receives and returns (SPEC 7a: ours).
 
 Every simulator (the ideal twin `pj_core.twin`, the actuated twin `pj_core.actuated_twin`, the physics scene
-`pj_mujoco.scene`) drives a fleet with one `Controller` and judges the run with `pj_core.run.RunMonitor`.
+`pj_mujoco.sim.scene`) drives a fleet with one `Controller` and judges the run with `pj_core.run.RunMonitor`.
 `PreventJack` (`pj_core.controller`) is the default; `pj_core.reference.PathFollowing` is a second, deliberately
 simple one. A controller of your own is any class with
 

@@ -33,8 +33,8 @@ from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session
 from pj_envs.spaces import action_space, checked_actions, observation_space, observations
 from pj_envs.train import Episodes, ScenarioSource
+from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import DEFAULT_PRESET
 
 DEFAULT_FLEET = FleetDraw(presets=(DEFAULT_PRESET,) * 3)
 """The fleet a BaggageFleetEnv draws without a scenario: three baggage-2cart trains at ρ = 5 %, one goal each."""

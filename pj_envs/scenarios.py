@@ -16,7 +16,7 @@ import numpy as np
 from pj_core.checks import require
 from pj_core.scenario import Scenario
 from pj_core.scenario_random import place_fleet
-from pj_mujoco.vehicle_spec import DEFAULT_PRESET, preset, to_hav_geometry
+from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET, preset, to_hav_geometry
 
 
 @dataclass(frozen=True)

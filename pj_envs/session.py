@@ -25,8 +25,8 @@ from pj_core.params import ControllerParams, load_preset
 from pj_core.protocol import Command, command_decision
 from pj_core.run import RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
+from pj_mujoco.model.vehicle_spec import preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import preset
 
 SIMULATORS = ("twin", "actuated", "physics")
 """The simulators an environment can step: the ideal twin, the actuated twin, MuJoCo."""
@@ -58,11 +58,11 @@ def make_simulator(simulator: str, scenario: Scenario, params: ControllerParams,
 
         return Twin(scenario, params, run, controller=EnvironmentAgent())
     if simulator == "actuated":
-        from pj_mujoco.actuated import actuated_twin
+        from pj_mujoco.harness.actuated import actuated_twin
 
         return actuated_twin(scenario, params, run, physics, controller=EnvironmentAgent())
     if simulator == "physics":
-        from pj_mujoco.scene import PhysicsScene
+        from pj_mujoco.sim.scene import PhysicsScene
 
         return PhysicsScene(scenario, params, run, physics, controller=EnvironmentAgent())
     raise ValueError(f"simulator must be one of {list(SIMULATORS)}; got {simulator!r}")

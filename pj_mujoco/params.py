@@ -25,7 +25,7 @@ class PhysicsParams:
     acceleration    [m/s²]   longitudinal acceleration limit; None keeps the vehicle preset's, inf = none
     deceleration    [m/s²]   the speed ramp's downward limit (braking); None keeps the preset's, inf = none
     steering_rate   [rad/s]  steering-rate limit; None keeps the preset's, inf = none
-    split_vehicles  -        one MjModel per vehicle, stepped by `mujoco.batch` (`pj_mujoco.split`) instead of
+    split_vehicles  -        one MjModel per vehicle, stepped by `mujoco.batch` (`pj_mujoco.sim.split`) instead of
                              one model of the whole fleet; open loop within 1 mm of it, not bit-identical, so
                              off by default (the paper's comparison and the goldens run the fleet model)
     threads         -        the split model's threads (C threads, GIL released); needs split_vehicles

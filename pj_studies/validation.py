@@ -2,13 +2,13 @@
 
 Closed-loop runs are chaotic (a 1e-12 m change of one start pose moves a physics trace by metres after ~600
 steps), so whether the paper's kinematic results carry over to real vehicles is judged statistically: many
-random scenarios, each run in the three simulators of `pj_mujoco.compare` with the same controller preset,
+random scenarios, each run in the three simulators of `pj_mujoco.harness.compare` with the same controller preset,
 
     twin      the ideal kinematic twin (the paper's simulation)
     actuated  the actuated twin (the same kinematics through the vehicles' identified actuators)
     physics   MuJoCo
 
-    validate  N_H × ρ × controller preset cells, `runs` random fleets each (`pj_mujoco.fleets`: baggage
+    validate  N_H × ρ × controller preset cells, `runs` random fleets each (`pj_mujoco.harness.fleets`: baggage
               tractors with 1-4 carts, starts and two goal sets placed as in paper 5.1, a plane)
     validity  the same over one physical parameter at a time (`VALIDITY_PARAMETERS`): the physics vehicle
               (friction, hitch offset, payload, wheel collision shape), the physics loop (timestep,
@@ -26,7 +26,7 @@ the same scenarios (paired). One row per run (`SCHEMA`):
                   {sim}_chain_events; {sim}_wall_time_s; {sim}_reached (goals per HAV);
                   {sim}_max_lateral_acceleration (max commanded v² tan|φ| / l0 [m/s²])
     per pair      {pair}_{measure}_median / _max over the run's HAVs for the bias-free measures of
-                  `pj_mujoco.compare` (mean/max error before the split, equal-arc Fréchet before the split
+                  `pj_mujoco.harness.compare` (mean/max error before the split, equal-arc Fréchet before the split
                   and whole, directed Hausdorff, arrival delay); {pair}_first_split_step; {pair}_outcome_agree;
                   {pair}_events_agree (every HAV has the same kinds of safety events with the same others);
                   per HAV {pair}_frechet_hav, {pair}_hausdorff_hav, {pair}_max_error_before_split_hav
@@ -44,7 +44,7 @@ from typing import Any
 import pyarrow as pa
 
 import pj_kernels
-from pj_mujoco.vehicle_spec import WHEEL_SHAPES
+from pj_mujoco.model.vehicle_spec import WHEEL_SHAPES
 from pj_studies.runs import error_row, format_density, make_run_id
 from pj_studies.store import OUTCOMES
 from pj_studies.studies import _check_runs, check_densities, check_sizes, format_value
@@ -54,11 +54,12 @@ STUDIES = ("validate", "validity")
 
 SIMULATORS = ("twin", "actuated", "physics")
 PAIRS = ("twin_physics", "actuated_physics", "twin_actuated")
-"""The compared pairs (A_B: B measured against A), as in `pj_mujoco.compare.PAIRS`."""
+"""The compared pairs (A_B: B measured against A), as in `pj_mujoco.harness.compare.PAIRS`."""
 
 MEASURES = ("mean_error_before_split", "max_error_before_split", "frechet_before_split", "frechet", "hausdorff",
             "arrival_delay")
-"""The per-pair measures of `pj_mujoco.compare` summarised per run (median and max over HAVs) [m; s for the delay]."""
+"""The per-pair measures of `pj_mujoco.harness.compare` summarised per run (median and max over HAVs) [m; s for
+the delay]."""
 
 HAV_MEASURES = ("frechet", "hausdorff", "max_error_before_split")
 """The per-pair measures also kept per HAV (the distributions of the report)."""
@@ -264,10 +265,10 @@ def execute_validation(task: ValidationTask) -> dict[str, Any]:
     try:
         from pj_core.params import ControllerParams
         from pj_core.run import RunParams
-        from pj_mujoco import compare
-        from pj_mujoco.fleets import random_fleet_scenario
+        from pj_mujoco.harness import compare
+        from pj_mujoco.harness.fleets import random_fleet_scenario
+        from pj_mujoco.model.vehicle_spec import preset
         from pj_mujoco.params import PhysicsParams
-        from pj_mujoco.vehicle_spec import preset
 
         scenario = random_fleet_scenario(task.n_havs, task.density, task.seed, task.vehicle_presets, task.n_goals)
         params = ControllerParams.from_dict(controller_variant(task.params, task.parameter, task.value))
@@ -305,7 +306,7 @@ def max_lateral_acceleration(trace: dict[str, Any], scenario) -> float | None:
 
 
 def comparison_row(task: ValidationTask, result, wall_time_s: float) -> dict[str, Any]:
-    """The row of a finished validation run, from its `pj_mujoco.compare.Comparison`."""
+    """The row of a finished validation run, from its `pj_mujoco.harness.compare.Comparison`."""
     outcomes = {name: ("diverged" if name in result.errors else result.runs[name].outcome) for name in SIMULATORS}
     row: dict[str, Any] = {**_identity(task), "outcome": outcomes["physics"], "error": None, "traceback": None,
                            "wall_time_s": float(wall_time_s), "physics_error": result.errors.get("physics"),
@@ -391,7 +392,7 @@ class ValidationDesign:
     execute = staticmethod(execute_validation)
 
     def __post_init__(self) -> None:
-        from pj_mujoco.vehicle_spec import preset
+        from pj_mujoco.model.vehicle_spec import preset
 
         if self.study not in STUDIES:
             raise ValueError(f"unknown validation study {self.study!r}; known: {', '.join(STUDIES)}")
@@ -429,8 +430,8 @@ class ValidationDesign:
     def _check_controllers(self) -> None:
         """Each controller preset builds, and asks for no more than the vehicles can do (before any run)."""
         from pj_core.params import ControllerParams
-        from pj_mujoco.scene import check_consistency
-        from pj_mujoco.vehicle_spec import preset
+        from pj_mujoco.model.vehicle_spec import preset
+        from pj_mujoco.sim.scene import check_consistency
 
         specs = [preset(name) for name in self.vehicle_presets]
         for name, data in self.params.items():

@@ -12,9 +12,9 @@ from pj_core.actuation import ActuatorModel
 from pj_core.params import ControllerParams, load_preset
 from pj_core.run import RunParams
 from pj_core.twin import Twin
-from pj_mujoco.actuated import actuated_twin
+from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.harness.replay import replay_errors
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.replay import replay_errors
 
 REPLAY_BOUND = RunParams().arrival_distance / 2
 """Largest rear-axle error [m] of the actuated twin against MuJoCo over a replayed three-havs run: half the

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from pj_core.actuation import ActuatorModel, CommandShaper, ServoLag
-from pj_mujoco.vehicle_spec import ActuatorLimits
+from pj_mujoco.model.vehicle_spec import ActuatorLimits
 
 
 def test_the_default_actuator_model_is_instant_like_the_ideal_twin():

@@ -2,7 +2,8 @@
 
     pj_core     numpy / scipy only; no other pj package (compiled kernels plug in at its seam, pj_core.acceleration)
     pj_kernels  pj_core, numpy and numba: the compiled kernels; never MuJoCo or a layer above
-    pj_mujoco   pj_core and MuJoCo; never pj_studies or the application
+    pj_mujoco   pj_core and MuJoCo; never pj_studies or the application. Inside it, sub-packages in layers too:
+                params (no MuJoCo) <- model <- sim <- identify, harness (identify and harness side by side)
     pj_studies  pj_core (pj_mujoco where a study runs physics); never pj_envs or the application
     pj_envs     pj_core, pj_mujoco, gymnasium, pettingzoo; never pj_studies or the application
     pj_app      everything
@@ -86,6 +87,33 @@ def test_a_package_init_imports_only_importlib_and_the_environments_registration
     project = {name for name in found if name.split(".")[0] in PACKAGES}
     assert project <= {EXPORTS_HELPER, f"{EXPORTS_HELPER}.lazy_exports"} | {m for m in project
                                                                             if m.startswith(package + ".")}, project
+
+
+PHYSICS_LAYERS = {
+    "params": set(),
+    "model": {"params"},
+    "sim": {"params", "model"},
+    "identify": {"params", "model", "sim"},
+    "harness": {"params", "model", "sim"},
+}
+"""pj_mujoco's sub-packages and what each may import of pj_mujoco: what a vehicle is (model), running it (sim),
+experiments on it (identify), and the comparison of the simulators (harness)."""
+
+
+def test_pj_mujocos_sub_packages_import_only_the_ones_below_them():
+    bad = []
+    for path in sorted((REPO / "pj_mujoco").rglob("*.py")):
+        parts = path.relative_to(REPO / "pj_mujoco").with_suffix("").parts
+        if parts == ("__init__",):
+            continue
+        room = parts[0]
+        assert room in PHYSICS_LAYERS, f"pj_mujoco/{path.name} belongs to no sub-package of PHYSICS_LAYERS"
+        for name in imports_of(path):
+            if name.startswith("pj_mujoco."):
+                other = name.split(".")[1]
+                if other != room and other not in PHYSICS_LAYERS[room]:
+                    bad.append(f"{path.relative_to(REPO)} imports {name}")
+    assert not bad, "\n".join(bad)
 
 
 def test_no_modules_of_the_project_import_each_other_in_a_circle():

@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 
 from pj_core.actuation import CommandShaper
-from pj_mujoco import braking, mjcf, state
-from pj_mujoco.vehicle_spec import PRESETS, preset
+from pj_mujoco.identify import braking
+from pj_mujoco.model import identified, mjcf
+from pj_mujoco.model.vehicle_spec import PRESETS, preset
+from pj_mujoco.sim import brakes, state
 
 GRAVITY = 9.81
 
@@ -23,14 +25,14 @@ def stops():
 
 def test_the_pedal_is_zero_while_the_drive_servo_can_brake_alone_and_full_half_a_metre_per_second_beyond():
     saturation, span = 0.4, 0.5
-    pedal = braking.brake_pedal(np.array([1.0, 1.4, 1.65, 1.9, 4.0, 0.0]), 1.0, saturation, span)
+    pedal = brakes.brake_pedal(np.array([1.0, 1.4, 1.65, 1.9, 4.0, 0.0]), 1.0, saturation, span)
     assert pedal == pytest.approx([0.0, 0.0, 0.5, 1.0, 1.0, 0.0])
 
 
 def test_the_drive_servo_saturates_where_its_force_limit_over_its_gain_says():
     spec = preset("baggage-4cart")
     force = spec.actuators.drive_torque / spec.tractor.wheel_radius
-    assert braking.saturation_excess(spec) == pytest.approx(
+    assert brakes.saturation_excess(spec) == pytest.approx(
         force * spec.actuators.speed_time_constant / spec.total_mass)
 
 
@@ -69,16 +71,17 @@ def test_the_stored_braking_is_what_the_model_gives_now(stops):
     # The identification is deterministic on one MuJoCo build; 1 % leaves room for another build's rounding,
     # far below the 50 % that the brakes change.
     for name, (braked, drive_only) in stops.items():
-        for stored, now in ((braking.stored_braking(name), braked),
-                            (braking.stored_braking(name, brakes=False), drive_only)):
-            for field in dataclasses.fields(braking.BrakingResponse):
+        for stored, now in ((identified.stored_braking(name), braked),
+                            (identified.stored_braking(name, brakes=False), drive_only)):
+            for field in dataclasses.fields(identified.BrakingResponse):
                 assert getattr(stored, field.name) == pytest.approx(getattr(now, field.name), rel=0.01, abs=0.011), \
-                    f"{name} {field.name}: rerun pj mjcf --identify-braking pj_mujoco/data/identified_braking.json"
+                    f"{name} {field.name}: rerun pj mjcf --identify-braking " \
+                    "pj_mujoco/model/data/identified_braking.json"
 
 
 def test_stored_braking_refuses_an_unknown_preset_naming_the_known_ones():
     with pytest.raises(ValueError, match="baggage-2cart"):
-        braking.stored_braking("baggage-9cart")
+        identified.stored_braking("baggage-9cart")
 
 
 def test_a_ramp_the_drive_can_follow_never_touches_the_brakes_and_a_step_to_zero_brakes_fully():
@@ -87,11 +90,11 @@ def test_a_ramp_the_drive_can_follow_never_touches_the_brakes_and_a_step_to_zero
     data = mujoco.MjData(model)
     handles = state.vehicle_handles(model, 0)
     shaper = CommandShaper(spec.actuators, spec.tractor.steering_range, deceleration=spec.actuators.acceleration)
-    saturation, span = braking.saturation_excess(spec), spec.brakes.full_pedal_excess
+    saturation, span = brakes.saturation_excess(spec), spec.brakes.full_pedal_excess
     pedals = []
     for step in range(1400):  # 4 m/s reached and held, then the ramp down at a_max (from t = 7 s)
         command = shaper.step(4.0 if step < 700 else 0.0, 0.0, model.opt.timestep)[0]
-        pedal = float(braking.brake_pedal(state.rim_speed(data, handles.drive), command, saturation, span))
+        pedal = float(brakes.brake_pedal(state.rim_speed(data, handles.drive), command, saturation, span))
         state.write_command(data, handles, command, 0.0, pedal)
         mujoco.mj_step(model, data)
         pedals.append(pedal)
@@ -100,7 +103,7 @@ def test_a_ramp_the_drive_can_follow_never_touches_the_brakes_and_a_step_to_zero
     for _ in range(600):  # back to 4 m/s, then a raw step to 0
         state.write_command(data, handles, shaper.step(4.0, 0.0, model.opt.timestep)[0], 0.0)
         mujoco.mj_step(model, data)
-    pedal = float(braking.brake_pedal(state.rim_speed(data, handles.drive), 0.0, saturation, span))
+    pedal = float(brakes.brake_pedal(state.rim_speed(data, handles.drive), 0.0, saturation, span))
     assert pedal == 1.0
     # the velocity servo holds 4 m/s less its steady-state error against the rolling resistance
     assert math.isclose(state.read_state(model, data, handles).speed, 4.0, abs_tol=0.05)

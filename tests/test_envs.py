@@ -24,7 +24,7 @@ from pj_core.world import World
 from pj_envs.fleet import BaggageFleetEnv
 from pj_envs.session import RewardParams
 from pj_envs.train import BaggageTrainEnv
-from pj_mujoco.vehicle_spec import preset, to_hav_geometry
+from pj_mujoco.model.vehicle_spec import preset, to_hav_geometry
 
 SIMULATORS = ("twin", "actuated", "physics")
 REPO = Path(__file__).resolve().parents[1]

@@ -1,4 +1,4 @@
-"""Identification of the servo lags from the MuJoCo model (`pj_mujoco.identify`, `pj identify`)."""
+"""Identification of the servo lags from the MuJoCo model (`pj_mujoco.identify.actuators`, `pj identify`)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ import pytest
 
 from pj_app.cli import main
 from pj_core.actuation import ServoLag
-from pj_mujoco.identify import actuator_model, fit_lag, identify, stored_identifications
+from pj_mujoco.identify.actuators import fit_lag, identify
+from pj_mujoco.model.identified import actuator_model, stored_identifications
+from pj_mujoco.model.vehicle_spec import preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import preset
 
 LAG_TOLERANCE = 1e-3
 """How far [s] a stored τ may be from a fresh identification. The identification is deterministic (it
@@ -90,5 +91,5 @@ def test_the_installed_mujoco_is_the_one_the_stored_identifications_were_made_wi
                   (Path(__file__).parents[1] / "constraints.txt").read_text().splitlines()
                   if line.startswith("mujoco=="))
     assert mujoco.__version__.split(".")[:2] == pinned.split(".")[:2], (
-        f"MuJoCo {mujoco.__version__} is installed, pj_mujoco/data/ and the physics goldens are MuJoCo "
+        f"MuJoCo {mujoco.__version__} is installed, pj_mujoco/model/data/ and the physics goldens are MuJoCo "
         f"{pinned}'s: install with `make` (pip -c constraints.txt), or re-identify and regenerate the goldens")

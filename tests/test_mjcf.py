@@ -19,9 +19,10 @@ from pj_app.commands import mjcf as mjcf_command
 from pj_app.commands import view as view_command
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import axle_positions
-from pj_mujoco import mjcf, model_files, state
-from pj_mujoco.actuation import ackermann_angles, bicycle_angle
-from pj_mujoco.vehicle_spec import (
+from pj_mujoco.model import files as model_files
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.ackermann import ackermann_angles, bicycle_angle
+from pj_mujoco.model.vehicle_spec import (
     PRESETS,
     ActuatorLimits,
     BrakeSpec,
@@ -33,6 +34,7 @@ from pj_mujoco.vehicle_spec import (
     preset,
     to_hav_geometry,
 )
+from pj_mujoco.sim import state
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -114,7 +116,7 @@ def test_a_scene_in_models_drives_as_the_generators_own_model(scene, build, writ
 
 
 def test_a_vehicle_folder_has_a_readme_with_its_identified_numbers():
-    from pj_mujoco.identify import stored_identifications
+    from pj_mujoco.model.identified import stored_identifications
 
     for folder, preset_name in model_files.VEHICLES.items():
         readme = MODEL_FILES[f"{folder}/README.md"]

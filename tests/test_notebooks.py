@@ -74,7 +74,7 @@ def test_the_comparison_notebook_runs_on_a_short_comparison(tmp_path, kernel, mo
     from pj_app.output import write_comparison
     from pj_core.params import load_preset
     from pj_core.run import RunParams
-    from pj_mujoco import compare
+    from pj_mujoco.harness import compare
 
     folder = tmp_path / "three-havs"
     comparison = compare.compare(scenarios.load("three-havs"), load_preset("baggage-tractor"),

@@ -8,7 +8,7 @@ import pytest
 from pj_app import scenarios
 from pj_core.params import load_preset
 from pj_core.run import RunParams
-from pj_mujoco import compare
+from pj_mujoco.harness import compare
 from pj_mujoco.params import PhysicsParams
 from pj_studies.executors import ProcessPoolBackend
 

@@ -17,10 +17,17 @@ from scipy.integrate import solve_ivp
 
 from pj_core.actuation import CommandShaper
 from pj_core.vehicle import articulation
-from pj_mujoco import mjcf, state
-from pj_mujoco.actuation import max_ackermann_rate_ratio
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.ackermann import max_ackermann_rate_ratio
+from pj_mujoco.model.vehicle_spec import (
+    VehicleSpec,
+    hitch_offsets,
+    kinematic_lengths,
+    preset,
+    steady_state_articulation,
+)
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import VehicleSpec, hitch_offsets, kinematic_lengths, preset, steady_state_articulation
+from pj_mujoco.sim import state
 
 Command = float | Callable[[float], float]
 

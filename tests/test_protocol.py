@@ -25,8 +25,8 @@ from pj_core.run import RunParams
 from pj_core.twin import Twin
 from pj_core.vehicle import HAVGeometry
 from pj_core.world import World
-from pj_mujoco.actuated import actuated_twin
-from pj_mujoco.scene import PhysicsScene
+from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.sim.scene import PhysicsScene
 
 REFERENCE = ControllerSpec("pj_core.reference:PathFollowing")
 PARAMS = load_preset("baggage-tractor")

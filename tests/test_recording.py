@@ -171,7 +171,7 @@ def test_yaw_quaternions_are_in_rerun_xyzw_order():
 
 
 def test_a_baggage_train_is_drawn_to_its_preset_widths_with_thin_drawbars():
-    from pj_mujoco.vehicle_spec import PRESETS, kinematic_lengths
+    from pj_mujoco.model.vehicle_spec import PRESETS, kinematic_lengths
 
     spec = PRESETS["baggage-4cart"]
     shapes = rl.vehicle_shapes(kinematic_lengths(spec), "baggage-4cart")

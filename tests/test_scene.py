@@ -15,10 +15,10 @@ from pj_core.scenario import HAVTask, Scenario
 from pj_core.twin import Twin
 from pj_core.vehicle import HAVGeometry
 from pj_core.world import World
-from pj_mujoco import compare
-from pj_mujoco import scene as scene_module
-from pj_mujoco.scene import PhysicsDiverged, PhysicsParams, PhysicsScene, check_consistency
-from pj_mujoco.vehicle_spec import preset as vehicle_preset
+from pj_mujoco.harness import compare
+from pj_mujoco.model.vehicle_spec import preset as vehicle_preset
+from pj_mujoco.sim import scene as scene_module
+from pj_mujoco.sim.scene import PhysicsDiverged, PhysicsParams, PhysicsScene, check_consistency
 
 PARAMS = load_preset("baggage-tractor")
 RUN = RunParams(max_steps=600)

@@ -11,7 +11,7 @@ from pj_app import scenarios
 from pj_app.cli import main
 from pj_core.params import load_preset
 from pj_core.run import RunParams
-from pj_mujoco.scene import PhysicsParams, PhysicsScene
+from pj_mujoco.sim.scene import PhysicsParams, PhysicsScene
 
 PARAMS = load_preset("baggage-tractor")
 SPLIT = PhysicsParams(split_vehicles=True)

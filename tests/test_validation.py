@@ -7,8 +7,8 @@ import pyarrow.parquet as pq
 import pytest
 
 from pj_app.cli import main
-from pj_mujoco.fleets import BAGGAGE_PRESETS, random_fleet_scenario
-from pj_mujoco.vehicle_spec import kinematic_lengths, preset
+from pj_mujoco.harness.fleets import BAGGAGE_PRESETS, random_fleet_scenario
+from pj_mujoco.model.vehicle_spec import kinematic_lengths, preset
 from pj_studies import validation
 from pj_studies.loading import load_study
 
@@ -79,10 +79,10 @@ def test_the_study_runs_each_scenario_in_three_simulators_and_resumes(tmp_path, 
 
 
 def test_a_run_of_the_study_is_the_comparison_of_its_scenario():
-    """The row holds what `pj_mujoco.compare` measures on the same scenario: same outcomes, same steps."""
+    """The row holds what `pj_mujoco.harness.compare` measures on the same scenario: same outcomes, same steps."""
     from pj_core.params import load_preset
     from pj_core.run import RunParams
-    from pj_mujoco import compare
+    from pj_mujoco.harness import compare
 
     design = validation.validation_design(sizes=(1,), runs=1, max_steps=80, controller_presets=("baggage-tractor",),
                                           vehicle_presets=("baggage-2cart",))
@@ -166,7 +166,7 @@ def test_the_report_of_a_validation_study_has_its_confusion_matrices_events_and_
 def test_the_kinematic_train_settles_on_the_closed_form_off_tracking_of_a_long_arc():
     import math
 
-    from pj_mujoco.swept_path import TurnParams, kinematic_turn, steady_state_offtracking, turn_measures
+    from pj_mujoco.identify.swept_path import TurnParams, kinematic_turn, steady_state_offtracking, turn_measures
 
     spec = preset("baggage-2cart")
     params = TurnParams(angle=math.radians(240.0))  # long enough for the carts to settle
@@ -176,7 +176,7 @@ def test_the_kinematic_train_settles_on_the_closed_form_off_tracking_of_a_long_a
 
 
 def test_physics_and_kinematics_sweep_the_same_path_on_the_low_speed_turn(capsys, tmp_path):
-    from pj_mujoco.swept_path import swept_path_table
+    from pj_mujoco.identify.swept_path import swept_path_table
 
     table = swept_path_table(("baggage-1cart", "baggage-4cart")).set_index("preset")
     # more carts cut further inside and sweep wider (on-axle chain: R_N falls with every trailer)
@@ -290,7 +290,7 @@ def test_a_validity_study_over_the_wheel_shape_runs_the_cylinder_wheels_and_maps
 def test_an_off_axle_hitch_makes_the_physical_train_cut_less_inside_as_its_closed_form_says():
     import math
 
-    from pj_mujoco.swept_path import TurnParams, physics_turn, steady_state_offtracking, turn_measures
+    from pj_mujoco.identify.swept_path import TurnParams, physics_turn, steady_state_offtracking, turn_measures
 
     nominal = preset("baggage-2cart")
     offset = nominal.with_hitch_offset(0.5)

@@ -1,4 +1,4 @@
-"""Each vehicle's limits as the physical controller assumes them in the physics scene (pj_mujoco.vehicle_limits)."""
+"""Each vehicle's limits as the physical controller assumes them in the physics scene (pj_mujoco.model.limits)."""
 
 from __future__ import annotations
 
@@ -7,11 +7,10 @@ import math
 import pytest
 
 from pj_core.params import ControllerParams, load_preset
-from pj_mujoco.braking import stored_braking
-from pj_mujoco.identify import stored_identifications
+from pj_mujoco.model.identified import stored_braking, stored_identifications
+from pj_mujoco.model.limits import STOP_MARGIN, fleet_limits, vehicle_limits
+from pj_mujoco.model.vehicle_spec import joint_stops, preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_limits import STOP_MARGIN, fleet_limits, vehicle_limits
-from pj_mujoco.vehicle_spec import joint_stops, preset
 
 PHYSICAL = load_preset("physical")
 

@@ -1,6 +1,6 @@
 """The wheel collision shapes of the MJCF generator and the failure case of each, open loop (issue 14).
 
-Measured on a 2-cart tractor at 10 ms (`pj_mujoco.wheel_contact`): sphere and ellipsoid wheels creep (a 0.23°
+Measured on a 2-cart tractor at 10 ms (`pj_mujoco.identify.wheel_contact`): sphere and ellipsoid wheels creep (a 0.23°
 side-slip of the rear axle in a 2 m/s, 20° turn: MuJoCo's soft Coulomb contact, not a tyre model) and
 otherwise roll and steer as the kinematic model assumes; cylinder wheels scrub: their contact patch resists
 turning about the kingpin, so the knuckle servos miss a 20° target by 83 % at a standstill and 34 % rolling,
@@ -15,9 +15,9 @@ import math
 
 import pytest
 
-from pj_mujoco import mjcf
-from pj_mujoco.vehicle_spec import WHEEL_SHAPES, preset
-from pj_mujoco.wheel_contact import open_loop_checks
+from pj_mujoco.identify.wheel_contact import open_loop_checks
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.vehicle_spec import WHEEL_SHAPES, preset
 
 CREEP_LIMIT = math.radians(0.5)
 """Largest side-slip angle of the rear axle that still counts as creep [rad]: twice the 0.25° SPEC 9 reports."""

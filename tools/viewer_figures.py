@@ -121,7 +121,7 @@ def main(argv=None) -> int:
         return 2
     from pj_app import scenarios
     from pj_core.params import load_preset
-    from pj_mujoco import compare
+    from pj_mujoco.harness import compare
     from pj_mujoco.params import COMPARISON_RUN
 
     comparison = compare.compare(scenarios.load("three-havs"), load_preset("baggage-tractor"), COMPARISON_RUN,

@@ -9,7 +9,7 @@
 Writes summary.parquet (per HAV and pair), havs.parquet, one trace per simulator ({sim}_trace.parquet),
 run.json and recording.rrd into --out, prints the outcomes and the per-pair table, and how to open the
 recording; with --video also a film of the physics run (pj_app/video.py). The measures are explained in
-pj_mujoco/compare.py and docs/comparison.md.
+pj_mujoco/harness/compare.py and docs/comparison.md.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from pj_app.commands import add_controller_arguments, add_viewer_arguments, cont
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
 SIMULATORS = ("twin", "actuated", "physics")
-"""The simulators `pj_mujoco.compare` knows (kept here so that --help needs no MuJoCo import)."""
+"""The simulators `pj_mujoco.harness.compare` knows (kept here so that --help needs no MuJoCo import)."""
 
 DEFAULT_SIMULATORS = ("twin", "actuated", "physics")
 
@@ -143,7 +143,7 @@ def run_command(args) -> int:
     from pj_app import scenarios
     from pj_app.output import write_comparison
     from pj_core.params import load_preset
-    from pj_mujoco import compare
+    from pj_mujoco.harness import compare
 
     controller = controller_spec(args)
     simulators = parse_simulators(args.simulators)

@@ -1,7 +1,7 @@
 """`pj identify`: measure a vehicle preset's servo lags on its MuJoCo model (the actuated twin's actuators).
 
     pj identify --preset baggage-2cart
-    pj identify --preset baggage-2cart --preset baggage-4cart --write pj_mujoco/data/identified_actuators.json
+    pj identify --preset baggage-2cart --preset baggage-4cart --write pj_mujoco/model/data/identified_actuators.json
 
 Prints τ, the dead time and the static gain of the speed and steering servos with the fit's error; writes them only with
 --write, into the file it names (other presets in that file are kept).
@@ -26,14 +26,14 @@ def register(subparsers) -> None:
                         help="physics timestep [s] (default %(default)s)")
     parser.add_argument("--write", type=Path, default=None, metavar="FILE",
                         help="write the identified values into FILE (the shipped one is "
-                             "pj_mujoco/data/identified_actuators.json)")
+                             "pj_mujoco/model/data/identified_actuators.json)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.set_defaults(run=run_command)
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from pj_mujoco.identify import identify, write_identifications
-    from pj_mujoco.vehicle_spec import preset
+    from pj_mujoco.identify.actuators import identify, write_identifications
+    from pj_mujoco.model.vehicle_spec import preset
 
     for name in args.preset:
         preset(name)  # an unknown name fails before any simulation

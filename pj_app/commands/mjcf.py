@@ -1,5 +1,5 @@
 """`pj mjcf`: write a baggage-tractor vehicle or fleet to MJCF XML, regenerate models/, or re-identify the
-presets' braking (pj_mujoco/data/identified_braking.json)."""
+presets' braking (pj_mujoco/model/data/identified_braking.json)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def register(subparsers) -> None:
         "pj mjcf --preset baggage-4cart --out tug4.xml; "
         "pj mjcf --preset baggage-2cart --fleet 3 --out fleet.xml; "
         "pj mjcf --regenerate-models models; "
-        "pj mjcf --identify-braking pj_mujoco/data/identified_braking.json",
+        "pj mjcf --identify-braking pj_mujoco/model/data/identified_braking.json",
     )
     parser.add_argument("--preset", default="baggage-2cart",
                         help="vehicle preset: baggage-2cart (default) or baggage-4cart")
@@ -39,13 +39,13 @@ def register(subparsers) -> None:
                         help="write every generated model file into DIR (the repository's models/) and exit")
     parser.add_argument("--identify-braking", type=Path, default=None, metavar="FILE",
                         help="measure every vehicle preset's stop from 4 m/s in MuJoCo, with and without service "
-                        "brakes, write FILE (the repository's pj_mujoco/data/identified_braking.json) and exit")
+                        "brakes, write FILE (the repository's pj_mujoco/model/data/identified_braking.json) and exit")
     parser.set_defaults(run=run_command)
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from pj_mujoco import mjcf
-    from pj_mujoco.vehicle_spec import preset
+    from pj_mujoco.model import mjcf
+    from pj_mujoco.model.vehicle_spec import preset
 
     check_output_file(args.out, "--out", overwrite=args.force)
     if args.fleet is not None and not 1 <= args.fleet <= MAX_FLEET:
@@ -53,13 +53,13 @@ def run_command(args: argparse.Namespace) -> int:
     if args.timestep is not None:
         PhysicsParams(timestep=args.timestep)  # the bounds of the timestep, as one line naming the field
     if args.regenerate_models is not None:
-        from pj_mujoco.model_files import write_models
+        from pj_mujoco.model.files import write_models
 
         for path in write_models(args.regenerate_models):
             print(f"wrote {path}")
         return 0
     if args.identify_braking is not None:
-        from pj_mujoco.braking import write_identified
+        from pj_mujoco.identify.braking import write_identified
 
         print(f"wrote {write_identified(args.identify_braking)}")
         return 0

@@ -7,7 +7,7 @@ The ideal twin runs once; the other simulators (--simulators) once per setting, 
 --workers processes (the same results as one after the other). One row per setting,
 written as sweep.parquet and printed. The paper saw paths grow more similar as the allowed acceleration
 grows (section 5.3): the columns say whether ours do, with measures that are not the start-up lag
-(pj_mujoco/compare.py): per pair the median over HAVs of the equal-arc Fréchet distance and of the
+(pj_mujoco/harness/compare.py): per pair the median over HAVs of the equal-arc Fréchet distance and of the
 time-aligned error while both runs still take the same decisions (*_before_split), the equal-arc
 Fréchet distance and directed Hausdorff distance of the whole runs, and the first split step.
 """
@@ -54,7 +54,7 @@ def run_command(args) -> int:
     from pj_app.commands import controller_spec
     from pj_app.commands.compare import check_writable, parse_simulators, progress_bars, simulator_pool
     from pj_core.params import load_preset
-    from pj_mujoco import compare
+    from pj_mujoco.harness import compare
     from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
     controller = controller_spec(args)

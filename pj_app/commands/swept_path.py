@@ -5,7 +5,7 @@
 
 Per vehicle preset: the off-tracking of the last axle, the swept width, the front and rear swing [m] of the
 kinematic model and of MuJoCo (the same Stanley steering on the front axle, the same body geometry), their
-difference, and the steady-state off-tracking of the on-axle chain (pj_mujoco/swept_path.py defines each).
+difference, and the steady-state off-tracking of the on-axle chain (pj_mujoco/identify/swept_path.py defines each).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import argparse
 import math
 
 from pj_app.commands import check_output_file, default
-from pj_mujoco.swept_path import TurnParams
+from pj_mujoco.identify.swept_path import TurnParams
 
 MEASURES = ("off_tracking", "swept_width", "front_swing", "rear_swing")
 
@@ -40,9 +40,9 @@ def register(subparsers) -> None:
 
 
 def run_command(args) -> int:
+    from pj_mujoco.identify.swept_path import swept_path_table
+    from pj_mujoco.model.vehicle_spec import preset
     from pj_mujoco.params import PhysicsParams
-    from pj_mujoco.swept_path import swept_path_table
-    from pj_mujoco.vehicle_spec import preset
     from pj_studies.studies import parse_list
 
     presets = parse_list(args.presets, str, "--presets")
@@ -67,7 +67,7 @@ def _over_parameter(presets, params, args):
     """The table once per value of a vehicle parameter (validity map), checked before any run."""
     import pandas as pd
 
-    from pj_mujoco.swept_path import swept_path_table
+    from pj_mujoco.identify.swept_path import swept_path_table
     from pj_studies.studies import parse_list
     from pj_studies.validation import VALIDITY_PARAMETERS, check_validity_value, vehicle_variant
 

@@ -22,10 +22,10 @@ import numpy as np
 
 from pj_core.scenario import Scenario
 from pj_core.scenario_random import MAX_SEED, place_fleet
-from pj_mujoco.vehicle_spec import preset, to_hav_geometry
+from pj_mujoco.model.vehicle_spec import preset, to_hav_geometry
 
 BAGGAGE_PRESETS = ("baggage-1cart", "baggage-2cart", "baggage-3cart", "baggage-4cart")
-"""The baggage tractors with 1-4 carts (`pj_mujoco.vehicle_spec.PRESETS`)."""
+"""The baggage tractors with 1-4 carts (`pj_mujoco.model.vehicle_spec.PRESETS`)."""
 
 
 def random_fleet_scenario(n_havs: int, density: float, seed: int, vehicle_presets: Sequence[str] = BAGGAGE_PRESETS,

@@ -41,13 +41,13 @@ from pj_core.protocol import Controller, ControllerSpec, build_controller, conte
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_core.vehicle import wrap_angle
-from pj_mujoco.braking import brake_pedal, saturation_excess
-from pj_mujoco.mjcf import fleet_spec
+from pj_mujoco.model.limits import fleet_limits
+from pj_mujoco.model.mjcf import fleet_spec
+from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET, VehicleSpec, joint_stops, kinematic_lengths, preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.split import SplitFleet
-from pj_mujoco.state import FleetIndex, fleet_handles
-from pj_mujoco.vehicle_limits import fleet_limits
-from pj_mujoco.vehicle_spec import DEFAULT_PRESET, VehicleSpec, joint_stops, kinematic_lengths, preset
+from pj_mujoco.sim.brakes import brake_pedal, saturation_excess
+from pj_mujoco.sim.split import SplitFleet
+from pj_mujoco.sim.state import FleetIndex, fleet_handles
 
 
 class PhysicsDiverged(RuntimeError):
@@ -165,7 +165,7 @@ class PhysicsScene:
         self.brake_span = np.array([spec.brakes.full_pedal_excess if spec.brakes else 1.0 for spec in self.specs])
         self.split: SplitFleet | None = None
         if self.physics.split_vehicles:
-            # One model per vehicle (pj_mujoco.split); no fleet model is built.
+            # One model per vehicle (pj_mujoco.sim.split); no fleet model is built.
             self.split = SplitFleet(self.specs, starts, goals, timestep=timestep, threads=self.physics.threads,
                                     brake_saturation=self.brake_saturation, brake_span=self.brake_span,
                                     name=scenario.name or "scene")
@@ -178,7 +178,7 @@ class PhysicsScene:
             self.handles = fleet_handles(self.model)
             self.index = FleetIndex.of(self.handles)
             self.segment_slots = self.index.segment_slots
-        # The physical controller assumes each vehicle's own braking and steering (pj_mujoco.vehicle_limits).
+        # The physical controller assumes each vehicle's own braking and steering (pj_mujoco.model.limits).
         presets = [hav.preset or DEFAULT_PRESET for hav in scenario.havs]
         self.controller = build_controller(controller, context_of(
             [hav.geometry for hav in scenario.havs], scenario.world, self.params,

@@ -26,10 +26,10 @@ import mujoco
 import numpy as np
 
 from pj_core.actuation import CommandShaper
-from pj_mujoco import mjcf
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.vehicle_spec import VehicleSpec
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.state import fleet_handles, read_state, rim_speed, write_command
-from pj_mujoco.vehicle_spec import VehicleSpec
+from pj_mujoco.sim.state import fleet_handles, read_state, rim_speed, write_command
 
 SETTLE = 0.5
 """Seconds parked before an experiment (the wheels settle into their soft contacts)."""

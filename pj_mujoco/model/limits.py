@@ -5,11 +5,11 @@ for a latency, then braking at a deceleration, the steering ramping at a rate. I
 the actuated twin those numbers are the vehicle's, not free ones:
 
     braking_deceleration  a_b  the speed ramp's downward limit (ActuatorLimits.deceleration), or what the
-                               service brakes deliver from 4 m/s (identified, pj_mujoco.braking) if less
+                               service brakes deliver from 4 m/s (identified, pj_mujoco.identify.braking) if less
     braking_latency       t_l  one control step (the decision acts from the next one) + one sensing period
                                (the state it decided on is that old) + the speed servo's dead time T_v + its
                                time constant τ_v (a first-order lag trails a ramp by exactly τ_v)
-                               (identified, pj_mujoco.identify)
+                               (identified, pj_mujoco.identify.actuators)
     steering_rate         φ̇    the vehicle's steering-rate limit (ActuatorLimits.steering_rate)
     lateral_acceleration  a_lat  the preset's share of μ·g (PhysicalParams.lateral_acceleration / (0.8 g))
                                times the vehicle's wheel–ground μ (FrictionSpec.sliding)
@@ -21,10 +21,9 @@ from __future__ import annotations
 import math
 
 from pj_core.params import ControllerParams, PhysicalParams, VehicleLimits
-from pj_mujoco.braking import stored_braking
-from pj_mujoco.identify import stored_identifications
+from pj_mujoco.model.identified import stored_braking, stored_identifications
+from pj_mujoco.model.vehicle_spec import joint_stops, preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import joint_stops, preset
 
 STOP_MARGIN = math.radians(5.0)
 """The predicted-articulation limit stays this far inside the lowest hitch or turntable stop [rad]."""

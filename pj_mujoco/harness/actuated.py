@@ -1,6 +1,6 @@
 """The actuated twin of a physics scene: the same scenario, clocks and limit overrides, each HAV with its
-vehicle's identified actuators (`pj_mujoco.identify`) and, for the physical controller, its own limits
-(`pj_mujoco.vehicle_limits`)."""
+vehicle's identified actuators (`pj_mujoco.identify.actuators`) and, for the physical controller, its own limits
+(`pj_mujoco.model.limits`)."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ from pj_core.params import ControllerParams
 from pj_core.protocol import Controller, ControllerSpec
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
-from pj_mujoco.identify import actuator_model
+from pj_mujoco.model.identified import actuator_model
+from pj_mujoco.model.limits import fleet_limits
+from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_limits import fleet_limits
-from pj_mujoco.vehicle_spec import DEFAULT_PRESET
 
 
 def actuated_twin(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,

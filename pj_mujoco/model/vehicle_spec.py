@@ -224,7 +224,7 @@ class ActuatorLimits:
     # ASSUMPTION: 1 m/s² for a loaded baggage train; the paper's key variable, sweep it.
     acceleration: float = 1.0
     # ASSUMPTION: a firm service stop of 2.5 m/s², below what the brakes deliver from 4 m/s on both presets
-    # (identified: 2-cart 4.0, 4-cart 2.9 m/s², pj_mujoco/data/identified_braking.json), so that the train
+    # (identified: 2-cart 4.0, 4-cart 2.9 m/s², pj_mujoco/model/data/identified_braking.json), so that the train
     # follows the ramp; a loaded train's comfortable stop (UNECE R13's type-0 floor for goods vehicles is 5).
     deceleration: float | None = 2.5
     # ASSUMPTION: 35 °/s at the road wheels, a brisk power steering.
@@ -278,7 +278,7 @@ class BrakeSpec:
     act on the front wheels, whose load grows while braking. Tractor: 8 kN of front brakes + 8 kN of drive on
     2.5 t is 6.4 m/s², above the R13 figure and below the adhesion limit μ·g = 7.8 m/s²; the train's
     identified MFDD is about 4.0 m/s² with 2 empty carts and 2.9 m/s² with 4 (`braking.identify_braking`,
-    pj_mujoco/data/identified_braking.json). Measured with 2 carts: rear brakes on top of the drive make
+    pj_mujoco/model/data/identified_braking.json). Measured with 2 carts: rear brakes on top of the drive make
     the rear wheels slip and lower the MFDD (front 750 N·m per wheel: 3.30 m/s² with 250 N·m per rear wheel,
     2.97 with 500; front 1,000 N·m and no rear brakes: 4.01), so the rear axle has none.
     """

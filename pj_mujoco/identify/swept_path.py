@@ -36,7 +36,7 @@ import numpy as np
 from pj_core import kinematics
 from pj_core.checks import require, require_positive
 from pj_core.vehicle import wrap_angle
-from pj_mujoco.vehicle_spec import VehicleSpec, hitch_offsets, kinematic_lengths, preset
+from pj_mujoco.model.vehicle_spec import VehicleSpec, hitch_offsets, kinematic_lengths, preset
 
 
 @dataclass(frozen=True)
@@ -163,9 +163,9 @@ def physics_turn(spec: VehicleSpec, params: TurnParams = TurnParams(), timestep:
     import mujoco
 
     from pj_core.actuation import CommandShaper
-    from pj_mujoco.mjcf import fleet_spec
+    from pj_mujoco.model.mjcf import fleet_spec
     from pj_mujoco.params import PhysicsParams
-    from pj_mujoco.state import FleetIndex, fleet_handles, segment_headings
+    from pj_mujoco.sim.state import FleetIndex, fleet_handles, segment_headings
 
     timestep = timestep or PhysicsParams().timestep
     lengths = kinematic_lengths(spec)
@@ -210,7 +210,7 @@ def _box_corners(centre: np.ndarray, heading: np.ndarray, length: float, width: 
 
 
 def body_corners(spec: VehicleSpec, trace: TurnTrace) -> list[np.ndarray]:
-    """Per body (tractor, then each cart body) its (K, 4, 2) corners, boxes as `pj_mujoco.mjcf` draws them."""
+    """Per body (tractor, then each cart body) its (K, 4, 2) corners, boxes as `pj_mujoco.model.mjcf` draws them."""
     length, width, _ = spec.tractor.body_size
     rear = trace.axles[:, 1]
     forward = np.stack([np.cos(trace.headings[:, 0]), np.sin(trace.headings[:, 0])], axis=-1)

@@ -51,10 +51,10 @@ from pj_core.protocol import ControllerSpec
 from pj_core.run import RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_core.twin import Twin
-from pj_mujoco.actuated import actuated_twin
+from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.model.vehicle_spec import VehicleSpec
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
-from pj_mujoco.scene import PhysicsDiverged, PhysicsScene
-from pj_mujoco.vehicle_spec import VehicleSpec
+from pj_mujoco.sim.scene import PhysicsDiverged, PhysicsScene
 
 SIMULATORS = ("twin", "actuated", "physics")
 """Every simulator the harness runs, in the order tables list them."""

@@ -3,7 +3,7 @@ physics open loop on replayed commands").
 
 Closed loop, the simulators drift apart chaotically; open loop they answer how well each kinematic model
 reproduces what MuJoCo did with the same commands. The scene runs with its controller and records every
-decision (v_ref, φ_ref) of every HAV; the actuated twin (`pj_mujoco.actuated.actuated_twin`: shaper, the
+decision (v_ref, φ_ref) of every HAV; the actuated twin (`pj_mujoco.harness.actuated.actuated_twin`: shaper, the
 identified servo lags, the physics' substep) and the ideal twin (`pj_core.kinematics.step` with the decision
 held over Δt, as `pj_core.twin` does) then drive the same fleet through exactly those decisions, and their
 rear axles are compared with the physics' at every control step.
@@ -19,9 +19,9 @@ from pj_core import kinematics
 from pj_core.params import ControllerParams
 from pj_core.run import FleetState, RunParams
 from pj_core.scenario import Scenario
-from pj_mujoco.actuated import actuated_twin
+from pj_mujoco.harness.actuated import actuated_twin
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.scene import PhysicsScene
+from pj_mujoco.sim.scene import PhysicsScene
 
 
 @dataclass(frozen=True)

@@ -46,11 +46,11 @@ import mujoco
 import numpy as np
 from mujoco import batch as mujoco_batch
 
-from pj_mujoco.actuation import ackermann_angles
-from pj_mujoco.braking import brake_pedal
-from pj_mujoco.mjcf import drop_drawn_geoms, fleet_spec
-from pj_mujoco.state import FleetIndex, fleet_handles
-from pj_mujoco.vehicle_spec import VehicleSpec
+from pj_mujoco.model.ackermann import ackermann_angles
+from pj_mujoco.model.mjcf import drop_drawn_geoms, fleet_spec
+from pj_mujoco.model.vehicle_spec import VehicleSpec
+from pj_mujoco.sim.brakes import brake_pedal
+from pj_mujoco.sim.state import FleetIndex, fleet_handles
 
 
 def physics_model(spec: mujoco.MjSpec) -> mujoco.MjModel:

@@ -1,17 +1,5 @@
-"""Braking: when the service brakes come on (`brake_pedal`), and what a vehicle's stop looks like in MuJoCo
-(`identify_braking`), stored with the vehicle presets so that a controller can read it (`stored_braking`).
-
-The brake controller blends, as an electric tractor's does: the drive servo brakes first (its force
-kv·(v_cmd − v_rim) is negative whenever the rim speed is above the command) and the friction brakes take
-what it cannot, beyond its force limit:
-
-    excess  e   = v_rim − v_cmd                [m/s]  rim speed (the drive servo's own reading) above the command
-    e_sat       = F_max / kv                   [m/s]  where the drive servo's force saturates (`mjcf.drive_servo`)
-    pedal       = clip((e − e_sat) / Δv_b, 0, 1)      full Δv_b = BrakeSpec.full_pedal_excess beyond e_sat
-
-So a ramp that the drive follows by itself (the 1 m/s² CommandShaper ramp: e ≈ τ_v·a = 0.2 m/s below
-e_sat = 0.29-0.40 m/s) never touches the brakes, and a step to v = 0 from 4 m/s is full pedal. A wheel that
-locks reads a rim speed below the command and releases its brake.
+"""What a vehicle's stop looks like in MuJoCo, measured on the model and stored with the vehicle presets
+(`pj_mujoco.model.identified.stored_braking` reads it; the brake controller is `pj_mujoco.sim.brakes`).
 
 A stop, measured (`identify_braking`): the vehicle runs straight at 4 m/s (reached through the command
 ramp, then held), and at t = 0 the speed command steps to 0 without a ramp (what the vehicle can do, not
@@ -27,54 +15,19 @@ what the CommandShaper lets it do), the brake controller above on the pedal:
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from pj_core.actuation import CommandShaper
-from pj_mujoco import mjcf, state
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.identified import START_SPEED, BrakingResponse
+from pj_mujoco.model.vehicle_spec import PRESETS, VehicleSpec
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import PRESETS, VehicleSpec, preset
-
-IDENTIFIED_FILE = Path(__file__).parent / "data" / "identified_braking.json"
-"""The identified stops of every vehicle preset, with and without service brakes; rewrite it with
-`pj mjcf --identify-braking pj_mujoco/data/identified_braking.json` after a change to the vehicle model (a
-test fails when it is not current)."""
-
-START_SPEED = 4.0
-"""v0 [m/s] of an identification stop: the presets' top speed, the paper's v_max."""
-
-
-def saturation_excess(spec: VehicleSpec) -> float:
-    """e_sat [m/s]: the excess of rim speed over command at which the drive servo's force saturates."""
-    gain, force = mjcf.drive_servo(spec)
-    return force / gain
-
-
-def brake_pedal(rim_speed, speed_command, saturation, full_excess):
-    """Pedal ∈ [0, 1] = clip((v_rim − v_cmd − e_sat) / Δv_b, 0, 1) (module docstring); broadcasts over vehicles.
-
-    rim_speed, speed_command [m/s]; saturation e_sat [m/s] (`saturation_excess`); full_excess Δv_b [m/s].
-    """
-    return np.clip((np.asarray(rim_speed) - speed_command - saturation) / full_excess, 0.0, 1.0)
-
-
-@dataclass(frozen=True)
-class BrakingResponse:
-    """One identified stop from v0 = 4 m/s (module docstring for the definitions).
-
-    deceleration        a_b  [m/s²]  mean fully developed deceleration (0.8 v0 → 0.1 v0)
-    latency             t_b  [s]     until the deceleration reaches 10 % of a_b
-    stopping_distance        [m]     until at rest
-    stopping_time            [s]     until below 1 % of v0
-    """
-
-    deceleration: float
-    latency: float
-    stopping_distance: float
-    stopping_time: float
+from pj_mujoco.sim import state
+from pj_mujoco.sim.brakes import brake_pedal, saturation_excess
 
 
 def identify_braking(spec: VehicleSpec, *, timestep: float = PhysicsParams.timestep, speed: float = START_SPEED,
@@ -144,16 +97,9 @@ def identify_presets(*, timestep: float = PhysicsParams.timestep) -> dict:
 
 def write_identified(path: Path) -> Path:
     """(Re)identify every preset and write them to `path` (`pj mjcf --identify-braking FILE`; the shipped file,
-    which `stored_braking` reads, is `IDENTIFIED_FILE`)."""
+    which `stored_braking` reads, is `BRAKING_FILE`)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(identify_presets(), indent=2) + "\n")
     return path
 
 
-def stored_braking(name: str, *, brakes: bool = True, path: Path = IDENTIFIED_FILE) -> BrakingResponse:
-    """The stored, identified stop of vehicle preset `name` (with its service brakes, or the drive servo only)."""
-    preset(name)  # an unknown name raises, listing the known ones
-    stored = json.loads(path.read_text())["presets"]
-    if name not in stored:
-        raise ValueError(f"{path} has no identified braking for preset {name!r}; rerun braking.write_identified")
-    return BrakingResponse(**stored[name]["brakes" if brakes else "drive_only"])

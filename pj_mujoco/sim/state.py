@@ -1,6 +1,6 @@
 """Read a vehicle's kinematic state from MjData, and write its commands (SPEC 6: ground truth at 50 Hz).
 
-Everything is found by name (`pj_mujoco.mjcf.VehicleNames`), nothing by geometry guesswork:
+Everything is found by name (`pj_mujoco.model.mjcf.VehicleNames`), nothing by geometry guesswork:
 
     rear axle (x1, y1)   site v{i}/axle1, world frame [m]
     axles                sites v{i}/axle0..axle{N+1}: the virtual axles of pj_core's `axle_positions` [m]
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pj_mujoco.actuation import ackermann_angles, bicycle_angle
-from pj_mujoco.mjcf import VehicleNames
+from pj_mujoco.model.ackermann import ackermann_angles, bicycle_angle
+from pj_mujoco.model.mjcf import VehicleNames
 
 
 @dataclass(frozen=True)

@@ -44,8 +44,8 @@ with service brakes (`VehicleSpec.brakes`) v{i}/brake_front_left and v{i}/brake_
 where the rear axle is braked; the presets brake the front wheels): one damper per braked tractor wheel,
 ctrl = the pedal in [0, 1], filtered by the brake's pressure build-up, torque −act·k·q̇ limited to the
 axle's brake torque (the carts have no service brakes). When the pedal goes down is
-`pj_mujoco.braking.brake_pedal`'s business. The
-controller-side limits (acceleration ramp, steering rate) are in `pj_mujoco.actuation`.
+`pj_mujoco.identify.braking.brake_pedal`'s business. The
+controller-side limits (acceleration ramp, steering rate) are in `pj_mujoco.model.ackermann`.
 
 Modelling choices (measured, see docs/physics_model.md and benchmarks/bench_physics.py):
 - Wheels collide as spheres (sphere-plane contact, one point under the wheel centre) and look like
@@ -72,9 +72,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pj_mujoco.actuation import ackermann_angles, max_ackermann_rate_ratio
+from pj_mujoco.model.ackermann import ackermann_angles, max_ackermann_rate_ratio
+from pj_mujoco.model.vehicle_spec import CartSpec, FrictionSpec, TractorSpec, VehicleSpec, kinematic_lengths
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import CartSpec, FrictionSpec, TractorSpec, VehicleSpec, kinematic_lengths
 
 KNUCKLE_MASS = 10.0
 """Mass of one steering knuckle with hub [kg] (ASSUMPTION), taken out of the tractor chassis mass."""
@@ -763,7 +763,7 @@ def vehicle_model(spec: VehicleSpec, *, pose: tuple[float, float, float] = (0.0,
     ("tractor", "cart0/drawbar", "axle1", "drive"), the tractor's rear-axle centre at `pose` = (x, y,
     heading) [m, m, rad] of the spec's world frame.
 
-    `fleet_spec` attaches it under "v{i}/", which makes the names `pj_mujoco.state` looks for. On its own
+    `fleet_spec` attaches it under "v{i}/", which makes the names `pj_mujoco.sim.state` looks for. On its own
     it has no ground to stand on: `vehicle_spec_model` is one vehicle in a scene.
     """
     model = mujoco.MjSpec()
@@ -924,7 +924,7 @@ def is_drawn_only(geom: mujoco.MjsGeom) -> bool:
 def drop_drawn_geoms(model: mujoco.MjSpec) -> int:
     """Delete every drawn-only geom (`is_drawn_only`) from `model`; returns how many. The physics is unchanged
     bit for bit (density 0, explicit inertia on every body; tests/test_mjcf.py): a model nobody renders (the
-    split physics model, `pj_mujoco.split`) steps without their kinematics."""
+    split physics model, `pj_mujoco.sim.split`) steps without their kinematics."""
     drawn = [geom for geom in model.geoms if is_drawn_only(geom)]
     for geom in drawn:
         model.delete(geom)

@@ -41,12 +41,11 @@ from scipy.optimize import minimize_scalar
 from scipy.signal import lfilter
 
 from pj_core.actuation import ActuatorModel, CommandShaper, ServoLag
-from pj_mujoco import mjcf, state
+from pj_mujoco.model import mjcf
+from pj_mujoco.model.identified import Identification
+from pj_mujoco.model.vehicle_spec import preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.vehicle_spec import preset
-
-IDENTIFIED_FILE = Path(__file__).parent / "data" / "identified_actuators.json"
-"""The stored identification of every shipped vehicle preset, keyed by preset name."""
+from pj_mujoco.sim import state
 
 SETTLE = 0.5
 """Seconds parked before the experiment (the wheels sink a fraction of a mm into their soft contacts)."""
@@ -87,40 +86,6 @@ class StepResponse:
     measured: np.ndarray
 
 
-@dataclass(frozen=True)
-class Identification:
-    """The identified servos of one vehicle preset at one timestep.
-
-    speed_lag τ_v, speed_delay T_v, steering_lag τ_φ, steering_delay T_φ [s], speed_gain K_v,
-    steering_gain K_φ [-] (see `ActuatorModel`);
-    speed_rms [m/s], steering_rms [rad]: root mean square of the fitted model's error over its experiment
-    drive_acceleration [m/s²]: the speed's mean rise under a raw step to top speed (`drive_acceleration`),
-    where the drive force, not the ramp, limits the train
-    """
-
-    preset: str
-    timestep: float
-    speed_lag: float
-    speed_delay: float
-    steering_lag: float
-    steering_delay: float
-    speed_gain: float
-    steering_gain: float
-    speed_rms: float
-    steering_rms: float
-    drive_acceleration: float = math.inf
-
-    def model(self) -> ActuatorModel:
-        """The vehicle preset's shaper limits with these lags, its drive's and its brakes' speed limits."""
-        from pj_mujoco.braking import stored_braking
-
-        return ActuatorModel.of(preset(self.preset).actuators, speed_lag=self.speed_lag,
-                                speed_delay=self.speed_delay, speed_gain=self.speed_gain,
-                                steering_lag=self.steering_lag, steering_delay=self.steering_delay,
-                                steering_gain=self.steering_gain, drive_acceleration=self.drive_acceleration,
-                                brake_deceleration=stored_braking(self.preset).deceleration)
-
-
 def step_response(preset_name: str, experiment: str, timestep: float = PhysicsParams.timestep) -> StepResponse:
     """Run one experiment (`EXPERIMENTS`: "speed" or "steering") on one vehicle of the preset."""
     if experiment not in EXPERIMENTS:
@@ -131,7 +96,7 @@ def step_response(preset_name: str, experiment: str, timestep: float = PhysicsPa
     data = mujoco.MjData(model)
     handles = state.vehicle_handles(model, 0)
     # The servos' lags, where the drive alone follows the ramp: down at a_max as up (the brakes are off here;
-    # braking is identified on its own, pj_mujoco.braking).
+    # braking is identified on its own, pj_mujoco.identify.braking).
     shaper = CommandShaper(spec.actuators, spec.tractor.steering_range, deceleration=spec.actuators.acceleration)
     mujoco.mj_forward(model, data)
     while data.time < SETTLE - timestep / 2:
@@ -232,12 +197,6 @@ def identify_actuators(preset_name: str, timestep: float = PhysicsParams.timeste
     return identify(preset_name, timestep).model()
 
 
-def stored_identifications(path: Path = IDENTIFIED_FILE) -> dict[str, Identification]:
-    """The identifications in a file written by `write_identifications`, by preset name."""
-    entries = json.loads(Path(path).read_text(encoding="utf-8"))["presets"]
-    return {name: Identification(preset=name, **values) for name, values in entries.items()}
-
-
 def write_identifications(path: Path, identifications) -> None:
     """Write (or update) `path` with these identifications, keyed by preset name, other presets kept."""
     path = Path(path)
@@ -245,16 +204,10 @@ def write_identifications(path: Path, identifications) -> None:
     for item in identifications:
         values = asdict(item)
         entries[values.pop("preset")] = values
-    document = {"about": "servo lags identified by pj_mujoco.identify (pj identify --preset NAME --write FILE)",
+    document = {"about": "servo lags identified by pj_mujoco.identify.actuators (pj identify --preset NAME "
+                         "--write FILE)",
                 "presets": dict(sorted(entries.items()))}
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(document, indent=2) + "\n", encoding="utf-8")
 
 
-def actuator_model(preset_name: str) -> ActuatorModel:
-    """The preset's `ActuatorModel` with its stored lags; a preset never identified raises ValueError."""
-    stored = stored_identifications()
-    if preset_name not in stored:
-        raise ValueError(f"vehicle preset {preset_name!r} has no identified actuators in {IDENTIFIED_FILE.name}; "
-                         f"identified: {sorted(stored)} (pj identify --preset {preset_name} --write FILE)")
-    return stored[preset_name].model()
