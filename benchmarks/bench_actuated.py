@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from pj_app.scenarios import load
+from pj_app.scenarios import find as find_scenario
 from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_core.twin import Twin
@@ -33,14 +33,14 @@ def main() -> None:
               f"rms {item.speed_rms:.4f} m/s; tau_phi {item.steering_lag:.4f} s, T_phi {item.steering_delay:.3f} s, "
               f"K_phi {item.steering_gain:.4f}, rms {np.degrees(item.steering_rms):.4f} deg")
     for name in ("three-havs", "ten-havs"):
-        replay = replay_errors(load(name), params, max_steps=8000)
+        replay = replay_errors(find_scenario(name), params, max_steps=8000)
         print(f"\n{name}: replay of {replay.steps} physics decisions, rear-axle error per HAV [m]")
         for twin in ("actuated", "ideal"):
             print(f"  {twin:<8} max  {np.array2string(replay.max(twin), precision=3, max_line_width=200)}")
             print(f"  {twin:<8} mean {np.array2string(replay.mean(twin), precision=3, max_line_width=200)}")
     print(f"\nCost per control step (closed loop, no trace; load average {os.getloadavg()[0]:.1f}):")
     for name in ("three-havs", "ten-havs"):
-        scenario, run = load(name), RunParams(max_steps=2000)
+        scenario, run = find_scenario(name), RunParams(max_steps=2000)
         started = time.perf_counter()
         ideal = Twin(scenario, params, run).run(record_trace=False)
         ideal_cost = (time.perf_counter() - started) / ideal.summary["steps"]

@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from pj_app.scenarios import load
+from pj_app.scenarios import find as find_scenario
 from pj_core.protocol import Command
 from pj_core.run import RunParams
 from pj_core.twin import Twin
@@ -105,7 +105,7 @@ def main() -> None:
           f"{'range':>13}")
     for simulator in args.simulators.split(","):
         for name in ("one-tug", "three-havs"):
-            scenario = load(name)
+            scenario = find_scenario(name)
             own, env = [], []
             for _ in range(rounds):
                 own.append(own_loop(simulator, scenario, steps))

@@ -35,7 +35,7 @@ def main() -> None:
     parser.add_argument("--simulators", default="twin,actuated,physics")
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    scenario = scenarios.load(args.scenario)
+    scenario = scenarios.find(args.scenario)
     simulators = tuple(args.simulators.split(","))
     load_before = os.getloadavg()[0]
     started = time.perf_counter()

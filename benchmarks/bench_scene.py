@@ -8,7 +8,8 @@
 Scenes: three-havs, ten-havs (2- and 4-cart tractors alternating), and ten-havs-4cart (every tractor towing
 4 carts: the issues' 10-HAV, 4-cart scene). Variants, measured side by side in one run, interleaved per scene:
 
-    fleet-numpy  the fleet model with the numpy controller (PJ_KERNELS=numpy): the scene as issue 11 found it
+    fleet-numpy  the fleet model with the numpy controller (PJ_KERNELS=numpy): the scene before the split model
+                 and the compiled kernels
     fleet        one MjModel of the whole fleet, mj_step (the default, PhysicsParams())
     split        one MjModel per vehicle on mujoco.batch, one thread (PhysicsParams(split_vehicles=True))
     split2       the same on two threads (threads=2)
@@ -45,7 +46,7 @@ from machine import Machine
 import pj_kernels
 from pj_app import scenarios
 from pj_app.recording import write_recording
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.params import load_preset
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
@@ -67,12 +68,12 @@ def all_four_carts(scenario: Scenario) -> Scenario:
 
 
 def load_scene(name: str) -> Scenario:
-    return all_four_carts(scenarios.load(name.removesuffix("-4cart"))) if name.endswith("-4cart") \
-        else scenarios.load(name)
+    return all_four_carts(scenarios.find(name.removesuffix("-4cart"))) if name.endswith("-4cart") \
+        else scenarios.find(name)
 
 
 def measure(scenario: Scenario, steps: int, timestep: float, variant: str) -> dict:
-    os.environ[acceleration.ENVIRONMENT] = "numpy" if variant.endswith("-numpy") else "auto"
+    os.environ[kernel_seam.ENVIRONMENT] = "numpy" if variant.endswith("-numpy") else "auto"
     physics = PhysicsParams(timestep=timestep, **VARIANTS[variant])
     params = load_preset("baggage-tractor")
     speeds, steerings = [], []

@@ -1,4 +1,4 @@
-"""Open-loop equivalence of the split physics model (one MjModel per vehicle) and the fleet model (issue 11).
+"""Open-loop equivalence of the split physics model (one MjModel per vehicle) and the fleet model.
 
     .venv/bin/python benchmarks/bench_split.py [--steps 1000] [--scenes three-havs,ten-havs,ten-havs-4cart]
 
@@ -35,7 +35,8 @@ def perturbed_replay(scenario, params, speeds, steerings, axis: int = 0, amount:
     start."""
     scene = PhysicsScene(scenario, params)
     start = scene._start
-    tractors = [scene.model.jnt_qposadr[scene.model.body_jntadr[h.segment_bodies[0]]] + axis for h in scene.handles]
+    model = scene.model
+    tractors = [model.jnt_qposadr[model.body_jntadr[h.segment_bodies[0]]] + axis for h in scene.backend.handles]
 
     def nudged():
         begun = start()

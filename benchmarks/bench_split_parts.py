@@ -1,10 +1,10 @@
-"""The parts of the split physics model's control step, each against what it replaced, in one process (issue 11).
+"""The parts of the split physics model's control step, each against what it replaced, in one process.
 
     .venv/bin/python benchmarks/bench_split_parts.py [--pairs 20] [--steps 300]
 
 On ten-havs-4cart (ten 4-cart tractors) after 100 closed-loop control steps, timed in turn (A, B, A, B, ...):
 
-    end-of-step read   mj_kinematics on one MjData per vehicle (SplitFleet) vs Batch.forward to the position
+    end-of-step read   mj_kinematics on one MjData per vehicle (SplitBackend) vs Batch.forward to the position
                        stage (what it replaced), µs per control step
     command shaper     CommandShaper.ramp over the 5 substeps (compiled) vs 5 calls of CommandShaper.step
     vehicle step       the ten vehicles' mj_step from the scene's state (one thread, the controls held), CPU
@@ -82,9 +82,9 @@ def main() -> None:
     scene = PhysicsScene(load_scene("ten-havs-4cart"), load_preset("baggage-tractor"), RunParams(max_steps=100),
                          PhysicsParams(split_vehicles=True, threads=2))
     scene.run()
-    group = scene.split.groups[0]
+    group = scene.backend.groups[0]
     shaper = scene._shaper()
-    v_ref, phi_ref = np.full(scene.split.n, 2.0), np.full(scene.split.n, 0.1)
+    v_ref, phi_ref = np.full(scene.backend.n, 2.0), np.full(scene.backend.n, 0.1)
     print(f"\n{'part (µs; ratio new/old, its quartiles)':<58} {'old':>9} {'new':>9} {'ratio':>7}")
     paired("end-of-step read, per control step: forward vs kinematics",
            lambda: per_call(lambda: group.batch.forward(stage=mujoco.mjtStage.mjSTAGE_POS), 50),

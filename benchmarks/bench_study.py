@@ -1,4 +1,4 @@
-"""The full swarm study's time (paper 5.5: 15,000 runs) estimated from measured per-step costs (issue 11).
+"""The full swarm study's time (paper 5.5: 15,000 runs) estimated from measured per-step costs.
 
     .venv/bin/python benchmarks/bench_study.py [--steps 300] [--seeds 2] [--density 0.15] [--workers 2]
         [--efficiency 0.95] [--sizes 2,3,5,7,10,20,30,40]
@@ -26,7 +26,7 @@ from machine import Machine
 from threadpoolctl import threadpool_limits
 
 import pj_kernels
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.run import RunParams
 from pj_core.scenario_random import random_scenario
 from pj_core.twin import Twin
@@ -61,7 +61,7 @@ def main() -> None:
     args = parser.parse_args()
     sizes = [int(v) for v in args.sizes.split(",")]
     pj_kernels.install()  # as the study workers do (pj_studies.runs)
-    path = "numpy" if acceleration.kernels() is None else "compiled"
+    path = "numpy" if kernel_seam.kernels() is None else "compiled"
     step_cost(sizes[0], args.density, 1, 5)  # numba's cache, outside the figures
     machine = Machine()
     print(f"twin ({path} kernels, PJ_KERNELS), torus, ρ = {args.density}, {args.seeds} scenarios x {args.steps} "
@@ -80,7 +80,7 @@ def main() -> None:
         return
     serial = sum(GRID_DENSITIES * GRID_RUNS * MEAN_STEPS[n] * costs[n] for n in GRID_SIZES)
     parallel = serial / (args.workers * args.efficiency)
-    goal = (f"inside issue 11's 8 h goal ({8 * 3600 / parallel:.1f}x margin)" if parallel <= 8 * 3600 else
+    goal = (f"inside the 8 h goal ({8 * 3600 / parallel:.1f}x margin)" if parallel <= 8 * 3600 else
             f"the 8 h goal needs c reduced {parallel / (8 * 3600):.1f}x")
     print(f"\n15,000-run swarm grid: T_serial ≈ {serial / 3600:.1f} h, on {args.workers} workers "
           f"(e = {args.efficiency}) ≈ {parallel / 3600:.1f} h; {goal}")

@@ -5,8 +5,8 @@
 
 Each fleet is N_H HAVs with 8 trailers each (l0 = 6 m, lj = 5 m, d_i = 40 m), placed at random on a
 torus of density ρ = 0.12 with the scenario sampler, driving to their first goals. The paper's Python
-simulator ran at 1.95x real time; issue 2 asked for at least 100x with 10 HAVs, issue 11 for 200x with
-10 HAVs, 100x with 20 and 500x with one (first mark: 100x with 10).
+simulator ran at 1.95x real time; the testbed's goals are 200x with 10 HAVs, 100x with 20 and 500x with one
+(docs/speed.md).
 
 Both control paths are timed side by side in one process, interleaved (numpy, compiled, numpy, ...) so
 that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The
@@ -33,7 +33,7 @@ import numpy as np
 from machine import Machine
 
 import pj_kernels
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.params import ControllerParams
 from pj_core.run import RunParams
 from pj_core.scenario import Scenario
@@ -62,7 +62,7 @@ def measure(n: int, steps: int) -> dict:
 
 def use_path(path: str) -> None:
     """Select the control path of the twins built from now on (PJ_KERNELS, read when one is built)."""
-    os.environ[acceleration.ENVIRONMENT] = path
+    os.environ[kernel_seam.ENVIRONMENT] = path
 
 
 def first_call(path: str) -> float:

@@ -35,7 +35,7 @@ from pj_mujoco.model.vehicle_spec import preset
 
 COMPARISON_DIR = Path(os.environ.get("PJ_COMPARISON_DIR", "out/three-havs"))
 pairs = pd.read_parquet(COMPARISON_DIR / "summary.parquet")  # one row per HAV and simulator pair
-summary = pairs[pairs["pair"] == "twin-physics"].reset_index(drop=True)  # this notebook: ideal twin vs physics
+summary = pairs[pairs["pair"] == "twin_physics"].reset_index(drop=True)  # this notebook: ideal twin vs physics
 twin = pd.read_parquet(COMPARISON_DIR / "twin_trace.parquet")
 physics = pd.read_parquet(COMPARISON_DIR / "physics_trace.parquet")
 run = json.loads((COMPARISON_DIR / "run.json").read_text())
@@ -70,9 +70,9 @@ summary.set_index(["hav", "name"]).transpose()
 # physics jackknife or collision event the HAV is part of.
 
 # %%
-SAFETY_EVENTS = {"jackknife": "X", "collision": "X", "chain_collision": "P"}
-events = pd.DataFrame(run["physics_events"], columns=["step", "hav", "event", "other"])
-safety = events[events["event"].isin(list(SAFETY_EVENTS))]
+SAFETY_EVENTS = {"jackknife": "X", "footprint": "X", "chain": "P"}
+events = pd.DataFrame(run["physics_events"], columns=["step", "hav", "kind", "other", "goal"])
+safety = events[events["kind"].isin(list(SAFETY_EVENTS))]
 print(f"{len(events)} physics events besides replans, {len(safety)} of them jackknife or collisions")
 
 
@@ -100,11 +100,11 @@ for ax, hav in zip(fig.subplots(1, len(HAVS), squeeze=False)[0], HAVS, strict=Tr
                     label=f"first evasion difference (step {split})" if color == "tab:blue" else None)
     mine = safety[(safety["hav"] == hav) | (safety["other"] == hav)]
     for kind, marker in SAFETY_EVENTS.items():
-        steps = mine.loc[mine["event"] == kind, "step"]
+        steps = mine.loc[mine["kind"] == kind, "step"]
         if len(steps):
             points = np.array([position_at(b, int(step)) for step in steps])
             ax.plot(points[:, 0], points[:, 1], marker, ms=9, color="red", ls="none",
-                    label=f"physics {kind.replace('_', ' ')} ({len(steps)})")
+                    label=f"physics {kind} ({len(steps)})")
     ax.set(title=f"HAV {hav} ({NAMES[hav]})", xlabel="x [m]", ylabel="y [m]")
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(fontsize="small")

@@ -12,7 +12,7 @@
 # ---
 
 # %% [markdown]
-# # Validation study: where the kinematic twin can be trusted (issue 14)
+# # Validation study: where the kinematic twin can be trusted
 #
 # Explores a study folder written by `pj study validate --out DIR` (or `pj study validity`): random fleets of
 # baggage tractors, each scenario run in the ideal twin, the actuated twin and MuJoCo with the same controller
@@ -74,7 +74,7 @@ frechet = runs["twin_physics_frechet_max"].to_numpy(dtype=float)
 demand = runs["physics_max_lateral_acceleration"].to_numpy(dtype=float)
 keep = np.isfinite(frechet) & np.isfinite(demand) & (frechet > 0)
 table = pd.DataFrame({"preset": runs["preset"][keep], "max a_lat [m/s²]": demand[keep],
-                      "twin-physics Fréchet max [m]": frechet[keep]})
+                      "twin_physics Fréchet max [m]": frechet[keep]})
 table.groupby("preset").describe().round(2).transpose()
 
 # %% [markdown]

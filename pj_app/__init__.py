@@ -1,9 +1,9 @@
 """The application: the `pj` command, Rerun recordings, the shipped scenarios, file output.
 
-    load_scenario   pj_app.scenarios.load: a shipped scenario by name (three-havs, ...) or a scenario file,
+    find_scenario   pj_app.scenarios.find: a shipped scenario by name (three-havs, ...) or a scenario file,
                     its vehicle presets resolved to lengths
 
-Exported names (`from pj_app import load_scenario`) are imported on first use, so that importing one module of
+Exported names (`from pj_app import find_scenario`) are imported on first use, so that importing one module of
 the package (the `pj` command reads `pj_app.commands` to build its options) does not import the rest. A name is
 never a module's name (pj_app.scenarios stays the module). ARCHITECTURE.md: an __init__ imports nothing of the
 project but pj_core.exports (lazy_exports).
@@ -14,7 +14,7 @@ from __future__ import annotations
 from pj_core.exports import lazy_exports
 
 _EXPORTS = {
-    "load_scenario": "pj_app.scenarios:load",
+    "find_scenario": "pj_app.scenarios:find",
     "write_comparison": "pj_app.output",
 }
 """Exported name -> "module" or "module:attribute" of this package."""

@@ -19,14 +19,12 @@ GOLDEN_NAME = "three_havs.json"
 """The golden file's name in the folder the command is given (the repository's tests/golden)."""
 
 SCENARIO, PARAMS = "three-havs", "baggage-tractor"
-SIMULATORS = ("twin", "actuated", "physics")
-"""The simulators the golden comparison runs."""
 
 PINNED = ("split_step", "mean_error_before_split_m", "max_error_before_split_m", "frechet_before_split_m",
           "frechet_m", "hausdorff_m", "outcome_agree", "events_agree")
 """Per HAV and pair: the comparison's measures that the regression pins."""
 
-PINNED_PER_HAV = ("reached", "jackknife_events", "collision_events", "chain_collision_events")
+PINNED_PER_HAV = ("reached", "jackknife_events", "footprint_events", "chain_events")
 """Per HAV and simulator: counts the regression pins exactly."""
 
 
@@ -35,8 +33,7 @@ def run_comparison():
     from pj_core.params import load_preset
     from pj_mujoco.harness.compare import compare
 
-    return compare(scenarios.load(SCENARIO), load_preset(PARAMS), COMPARISON_RUN, context_hav=None,
-                   simulators=SIMULATORS)
+    return compare(scenarios.find(SCENARIO), load_preset(PARAMS), COMPARISON_RUN, context_hav=None)  # all three
 
 
 def current() -> dict:

@@ -5,8 +5,8 @@
     twin_trace.parquet       the ideal twin's trace (contract: `pj_core.run`)
     actuated_trace.parquet   the actuated twin's trace, same columns (when it ran)
     physics_trace.parquet    the physics scene's trace, same columns
-    run.json                 outcomes, event counts per simulator, summaries and safety events; strict JSON
-                             (non-finite numbers are null)
+    run.json                 outcomes, event counts per simulator, summaries and events (`Event.to_dict`, replans
+                             left out); strict JSON (non-finite numbers are null)
     recording.rrd            the runs side by side for the Rerun viewer (`pj_app.recording`)
 """
 
@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from pj_core.checks import strict_json
+from pj_core.events import SAFETY_EVENTS, EventKind
 from pj_mujoco.harness.compare import Comparison
 
 
@@ -41,12 +42,11 @@ def write_comparison(comparison: Comparison, out: Path, recording: bool = True,
         "outcomes": comparison.outcomes(),
         "errors": comparison.errors,
         "physics_error": comparison.physics_error,
-        "events": {sim: {kind: result.summary[key] for kind, key in (
-            ("jackknife", "jackknife_events"), ("footprint", "collision_events"),
-            ("chain", "chain_collision_events"))} for sim, result in comparison.runs.items()},
+        "events": {sim: {kind.value: result.summary[kind.summary_key] for kind in SAFETY_EVENTS}
+                   for sim, result in comparison.runs.items()},
         "run": comparison.run_summary(),
         **{sim: result.summary for sim, result in comparison.runs.items()},
-        **{f"{sim}_events": [e for e in result.events if e["event"] != "replan"]
+        **{f"{sim}_events": [e.to_dict() for e in result.events if e.kind is not EventKind.REPLAN]
            for sim, result in comparison.runs.items() if sim != "twin"},
     }
     paths["run"].write_text(json.dumps(strict_json(record), indent=2, allow_nan=False) + "\n")

@@ -40,7 +40,7 @@ kinematic segment (0 = truck/tractor, j = trailer j: the trace's `theta_<j>`, pj
     signals/v<i>/articulation/limit       Scalars              ±δ^max, the jackknife limit [deg]
     signals/v<i>/events/<sim>/safety      Scalars (points)     jackknife and collision onsets of this HAV
     signals/v<i>/events/<sim>/outcome     Scalars (points)     its arrivals and the end of the run
-    divergence/v<i>/<measure>/<pair>      Scalars              per pair (e.g. twin-physics) and measure
+    divergence/v<i>/<measure>/<pair>      Scalars              per pair (e.g. twin_physics) and measure
                                                                (position_error_m, heading_error_deg)
     divergence/v<i>/split/<pair>          Scalars (points)     the pair's first differing decision
     events/<sim>                          TextLog              "v0 tug-a collision (with v2 tug-c)", …,
@@ -76,7 +76,6 @@ from __future__ import annotations
 
 import hashlib
 import math
-import re
 import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -87,9 +86,11 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from pj_core.events import SAFETY_EVENTS, Event, EventKind, Outcome, hav_label
 from pj_core.params import JackknifeParams
 from pj_core.vehicle import HAVGeometry, axle_positions, wrap_angle
 from pj_core.world import World
+from pj_mujoco.harness.simulators import PAIR_NAMES, PAIRS
 
 SIM_COLOURS: dict[str, tuple[int, int, int]] = {"twin": (66, 133, 244), "actuated": (40, 170, 90),
                                                  "physics": (234, 120, 20)}
@@ -111,8 +112,6 @@ GRID_SPACING = 10.0
 CIRCLE_POINTS = 73
 """Points of a drawn footprint circle (72 chords)."""
 
-_SAFETY_EVENTS = ("jackknife", "collision", "chain_collision")
-_ERROR_EVENTS = ("jackknife", "collision", "chain_collision", "unstable")
 _RESERVED = ("t", "hav", "step")
 _MIRROR_Y = (1.0, -1.0, 1.0)
 PLANE = World()
@@ -364,27 +363,17 @@ def action_pixels(speed, steering, speeds, steerings) -> np.ndarray:
     return np.stack([column + 0.5, row + 0.5], axis=-1)
 
 
-def event_level(event: str) -> str:
-    """TextLog level of an event: ERROR for jackknife/collisions, WARN for blocking and failed outcomes,
-    INFO otherwise."""
-    if any(word in event for word in _ERROR_EVENTS) or event.endswith("error"):
+_WARNINGS = (EventKind.BLOCKED, Outcome.DEADLOCK, Outcome.LIVELOCK)
+
+
+def event_level(kind: EventKind | Outcome) -> str:
+    """TextLog level of an event kind or outcome: ERROR for the safety events and a diverged or failed run, WARN
+    for blocking, deadlocks and livelocks, INFO otherwise."""
+    if kind in SAFETY_EVENTS or kind in (Outcome.DIVERGED, Outcome.ERROR):
         return rr.TextLogLevel.ERROR
-    if "block" in event or "deadlock" in event or "livelock" in event:
+    if kind in _WARNINGS:
         return rr.TextLogLevel.WARN
     return rr.TextLogLevel.INFO
-
-
-def hav_label(hav: int, names: Sequence[str] | None = None) -> str:
-    """"v2 tug-c" (or "v2" without a name)."""
-    name = names[hav] if names is not None and hav < len(names) and names[hav] else ""
-    return f"v{hav} {name}" if name else f"v{hav}"
-
-
-def event_text(event: Mapping[str, Any], names: Sequence[str] | None = None) -> str:
-    text = f"{hav_label(int(event['hav']), names)} {event['event']}"
-    if event.get("other") is not None:
-        text += f" (with {hav_label(int(event['other']), names)})"
-    return text
 
 
 # ------------------------------------------------------------------------------------- vehicle shapes
@@ -574,7 +563,7 @@ def log_run(
     lengths: Sequence[Sequence[float]],
     goals: Sequence[Sequence[Sequence[float]]],
     world: World,
-    events: Iterable[Mapping[str, Any]] = (),
+    events: Iterable[Event] = (),
     paths: Iterable[Mapping[str, Any]] = (),
     maps=None,
     colour=None,
@@ -588,8 +577,8 @@ def log_run(
 
     sim: "twin", "actuated", "physics" (any name works; it becomes the `<sim>` of the entity paths);
     trace: the trace columns (dict or DataFrame); lengths: per HAV (l0, ..., lN) [m]; goals: per HAV its
-    (x, y, heading) goal poses; world: pj_core.world.World; events: {"step", "hav", "event", optional
-    "other"}; paths: {"step", "hav", "xy": (M, 2)} planned paths; maps: context maps (one HAV's dict
+    (x, y, heading) goal poses; world: pj_core.world.World; events: the run's `pj_core.events.Event`s;
+    paths: {"step", "hav", "xy": (M, 2)} planned paths; maps: context maps (one HAV's dict
     {"hav", "steps", "speeds", "steerings", "filtered", "blocked"}, a list of them, or a fleet dict with
     "fleet_filtered"/"fleet_blocked" (T, H, n_v, n_φ)); colour: RGB (default SIM_COLOURS[sim]); names,
     presets: per HAV its scenario name and vehicle preset; summary: the run's summary (its outcome and
@@ -601,7 +590,7 @@ def log_run(
     rgb = _colour(sim, colour)
     limit = JackknifeParams().limit if limit is None else float(limit)
     presets = presets or [None] * len(lengths)
-    events = sorted(events, key=lambda event: int(event["step"]))
+    events = sorted(events, key=lambda event: event.step)
     radii = [HAVGeometry(tuple(hav_lengths)).collision_radius for hav_lengths in lengths]
 
     positions = _fleet_positions(columns, len(lengths))  # (T, H, 2), T = steps in the trace
@@ -725,22 +714,22 @@ def _log_signals(rec, sim, i, columns, hav_lengths, dt, world, limit, rgb, names
         rec.send_columns(limit_path, indexes=_indexes(ends, dt), columns=rr.Scalars.columns(scalars=bounds))
 
 
-def _outcome(summary: Mapping[str, Any] | None, error: str | None) -> tuple[str, int] | None:
+def _outcome(summary: Mapping[str, Any] | None, error: str | None) -> tuple[Outcome, int] | None:
     if summary is None:
         return None
-    return ("error" if error else str(summary.get("outcome", "?"))), int(summary.get("steps", 0))
+    return (Outcome.DIVERGED if error else Outcome.parse(summary["outcome"])), int(summary.get("steps", 0))
 
 
 def _log_markers(rec, sim, i, events, summary, rgb, dt, error) -> None:
     """Points at y = 0 on the HAV's plots: its safety events, its arrivals and the end of the run."""
-    safety = [e for e in events if e["event"] in _SAFETY_EVENTS and i in (int(e["hav"]), int(e.get("other", -1)))]
+    safety = [e for e in events if e.kind.is_safety and e.involves(i)]
     if safety:
         path = marker_path(i, sim, "safety")
         rec.log(path, rr.SeriesPoints(names=f"{sim} collision/jackknife", colors=[COLLISION_COLOUR], markers="cross",
                                       marker_sizes=8.0), static=True)
-        rec.send_columns(path, indexes=_indexes([int(e["step"]) for e in safety], dt),
+        rec.send_columns(path, indexes=_indexes([e.step for e in safety], dt),
                          columns=rr.Scalars.columns(scalars=np.zeros(len(safety))))
-    steps = [int(e["step"]) for e in events if int(e["hav"]) == i and str(e["event"]).startswith("arrived")]
+    steps = [e.step for e in events if e.hav == i and e.kind is EventKind.ARRIVAL]
     outcome = _outcome(summary, error)
     if outcome is not None:
         steps.append(outcome[1])
@@ -822,28 +811,28 @@ def log_context_maps(rec: rr.RecordingStream, sim: str, maps: Mapping[str, Any],
                      columns=rr.Points2D.columns(positions=pixels[finite]))
 
 
-def log_events(rec: rr.RecordingStream, sim: str, events: Iterable[Mapping[str, Any]], dt: float,
+def log_events(rec: rr.RecordingStream, sim: str, events: Iterable[Event], dt: float,
                names: Sequence[str] | None = None, summary: Mapping[str, Any] | None = None,
                error: str | None = None) -> None:
     """Events as TextLog entries at their step, and the run's outcome as the last one."""
-    events = sorted(events, key=lambda event: int(event["step"]))
-    steps = [int(event["step"]) for event in events]
-    texts = [event_text(event, names) for event in events]
-    levels = [event_level(str(event["event"])) for event in events]
+    events = sorted(events, key=lambda event: event.step)
+    steps = [event.step for event in events]
+    texts = [event.describe(names) for event in events]
+    levels = [event_level(event.kind) for event in events]
     outcome = _outcome(summary, error)
     if outcome is not None:
         kind, last = outcome
         detail = f": {error}" if error else ""
         steps.append(last)
-        texts.append(f"{sim} outcome {kind} after {last} steps ({last * dt:.2f} s){detail}")
-        levels.append(event_level(kind) if kind != "success" else rr.TextLogLevel.INFO)
+        texts.append(f"{sim} outcome {kind.value} after {last} steps ({last * dt:.2f} s){detail}")
+        levels.append(event_level(kind))
     if not steps:
         return
     rec.send_columns(events_path(sim), indexes=_indexes(steps, dt),
                      columns=rr.TextLog.columns(text=texts, level=levels))
 
 
-_PAIR_COLUMN = re.compile(r"^(?P<pair>[a-z]+-[a-z]+)_(?P<measure>.+)$")
+
 
 
 def divergence_columns(frame) -> list[str]:
@@ -854,10 +843,12 @@ def divergence_columns(frame) -> list[str]:
 
 
 def divergence_measure(column: str) -> tuple[str, str]:
-    """(measure, pair) of a divergence column: "twin-physics_position_error_m" -> ("position_error_m",
-    "twin-physics"); a column without a pair prefix -> (column, "")."""
-    match = _PAIR_COLUMN.match(column)
-    return (match["measure"], match["pair"]) if match else (column, "")
+    """(measure, pair) of a divergence column: "twin_physics_position_error_m" -> ("position_error_m",
+    "twin_physics"); a column without a pair prefix -> (column, "")."""
+    for pair in PAIR_NAMES:
+        if column.startswith(pair + "_"):
+            return column.removeprefix(pair + "_"), pair
+    return column, ""
 
 
 def log_divergence(rec: rr.RecordingStream, frame, dt: float | None = None, names: Sequence[str] | None = None,
@@ -895,9 +886,9 @@ def log_divergence(rec: rr.RecordingStream, frame, dt: float | None = None, name
 
 def _pair_colour(pair: str) -> tuple[int, ...]:
     """A pair's colour: the mix of its two simulators' colours."""
-    if "-" not in pair:
+    if pair not in PAIR_NAMES:
         return OTHER_COLOUR
-    a, b = (np.asarray(_colour(sim, None), dtype=float) for sim in pair.split("-", 1))
+    a, b = (np.asarray(_colour(sim, None), dtype=float) for sim in PAIRS[PAIR_NAMES.index(pair)])
     return tuple(int(c) for c in 0.35 * a + 0.65 * b)
 
 

@@ -1,6 +1,6 @@
 """The shipped scenario catalogue: every scenario file of the testbed, by name.
 
-`load(name_or_path)` accepts a shipped scenario name (the files in pj_app/data/scenarios: `three-havs`,
+`find(name_or_path)` accepts a shipped scenario name (the files in pj_app/data/scenarios: `three-havs`,
 `ten-havs`, `crossing-two`) or a path to a scenario JSON file (format: `pj_core.scenario_io`). HAVs may
 give a vehicle `preset` instead of `lengths`; its kinematic lengths come from `pj_mujoco.model.vehicle_spec`.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from pj_core.scenario import Scenario
-from pj_core.scenario_io import load_scenario
+from pj_core.scenario_io import read_scenario
 from pj_mujoco.model.vehicle_spec import kinematic_lengths, preset
 
 SCENARIO_DIR = Path(__file__).parent / "data" / "scenarios"
@@ -27,10 +27,10 @@ def preset_lengths(name: str) -> tuple[float, ...]:
     return kinematic_lengths(preset(name))
 
 
-def load(name_or_path: str | Path) -> Scenario:
+def find(name_or_path: str | Path) -> Scenario:
     """A shipped scenario by name, or a scenario file; ValueError names what is wrong and where."""
     files = shipped()
     path = files.get(str(name_or_path), Path(name_or_path))
     if not path.is_file():
         raise ValueError(f"unknown scenario {str(name_or_path)!r}: not a file and not one of {sorted(files)}")
-    return load_scenario(path, resolve_preset=preset_lengths)
+    return read_scenario(path, resolve_preset=preset_lengths)

@@ -21,7 +21,7 @@ _EXPORTS = {
     "random_scenario": "pj_core.scenario_random",
     "scenario_from_dict": "pj_core.scenario_io",
     "scenario_to_dict": "pj_core.scenario_io",
-    "save_scenario": "pj_core.scenario_io",
+    "write_scenario": "pj_core.scenario_io",
     "PreventJack": "pj_core.controller",
     "RunParams": "pj_core.run",
     "RunResult": "pj_core.run",

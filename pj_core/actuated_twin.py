@@ -1,4 +1,4 @@
-"""The actuated twin: the paper's kinematics driven through the physics' actuator model and clocks (SPEC 7).
+"""The actuated twin: the paper's kinematics driven through the physics' actuator model and clocks.
 
 The same fleet, controller and judge as the ideal twin (`pj_core.twin`), with the three clocks of the
 physics scene (`pj_mujoco.sim.scene`):
@@ -28,9 +28,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pj_core import acceleration, kinematics
+from pj_core import kernel_seam, kinematics
 from pj_core.actuation import ActuatorModel, CommandShaper, ServoLag
-from pj_core.checks import require_positive
+from pj_core.clocks import Clocks
 from pj_core.params import ControllerParams, VehicleLimits
 from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
@@ -64,7 +64,8 @@ class ActuatedTwin:
 
     scenario, params, run: as for `pj_core.twin.Twin`. actuators: one `ActuatorModel` per HAV (or one for
     all). substep [s]: the physics timestep, dividing Δt; sample_rate [Hz]: the sensing rate, its period a
-    whole number of substeps (the physics' PhysicsParams.timestep and sample_rate). limits: each HAV's
+    whole number of substeps (the physics' PhysicsParams.timestep and sample_rate; `pj_core.clocks.Clocks` checks
+    them). limits: each HAV's
     `VehicleLimits` for the physical controller (None: the preset's defaults; see `PreventJack`). controller:
     None = PreventJack, or any controller of `pj_core.protocol` (a `ControllerSpec`), given `limits` too.
     """
@@ -73,7 +74,6 @@ class ActuatedTwin:
                  actuators: ActuatorModel | Sequence[ActuatorModel], substep: float, sample_rate: float,
                  limits: Sequence[VehicleLimits] | None = None,
                  controller: ControllerSpec | type | Controller | None = None):
-        require_positive("ActuatedTwin", substep=substep, sample_rate=sample_rate)
         self.scenario = scenario
         self.params = params or ControllerParams()
         self.run_params = run or RunParams()
@@ -82,17 +82,11 @@ class ActuatedTwin:
         if len(models) != n:
             raise ValueError(f"ActuatedTwin.actuators must hold one ActuatorModel per HAV ({n}); got {len(models)}")
         self.actuators = models
-        self.substep = substep
-        dt = self.params.dt
-        self.substeps = round(dt / substep)
-        self.sample_every = round(1.0 / (sample_rate * substep))
-        if self.substeps < 1 or abs(self.substeps * substep - dt) > 1e-9 or self.sample_every < 1 or abs(
-                self.sample_every * substep * sample_rate - 1.0) > 1e-9:
-            raise ValueError(f"ActuatedTwin.substep {substep!r} s must divide the control step {dt} s and the "
-                             f"sampling period {1 / sample_rate} s")
+        self.clocks = Clocks(self.params.dt, substep, sample_rate)
+        self.substep, self.substeps, self.sample_every = substep, self.clocks.substeps, self.clocks.sample_every
         self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
                                                                   scenario.world, self.params, limits))
-        self.kernels = acceleration.kernels()
+        self.kernels = kernel_seam.kernels()
         """The compiled kernels that step eq. 1-2 per substep (the same arithmetic, in place), None = numpy."""
 
     def _actuator_state(self) -> _Actuators:

@@ -1,4 +1,4 @@
-"""The actuator model between the controller's (v, φ) and the vehicle's actual speed and steering (SPEC 7).
+"""The actuator model between the controller's (v, φ) and the vehicle's actual speed and steering.
 
 The kinematic twin executes (v, φ) at once. A physical tractor cannot. Two stages, each stepped at the
 physics timestep:
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pj_core import acceleration
-from pj_core.checks import is_finite_number, require
+from pj_core import kernel_seam
+from pj_core.checks import is_finite_number, is_integer_like, require
 
 
 @dataclass(frozen=True)
@@ -166,13 +166,13 @@ class CommandShaper:
         v_cmd [m/s] and φ_cmd [rad], one row per physics step (the split physics model's control sequence of one
         control step). v_ref and φ_ref: scalars or (H,).
 
-        The compiled kernel where installed (`pj_core.acceleration`, `ramp_commands`), the same arithmetic.
+        The compiled kernel where installed (`pj_core.kernel_seam`, `ramp_commands`), the same arithmetic.
         """
         if np.ndim(self.speed) != 1:
             raise ValueError("CommandShaper.ramp needs a fleet shaper (limits given as a sequence, one per vehicle); "
                              f"got one for a single vehicle ({self.speed!r})")
         n = len(self.speed)
-        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
+        if not is_integer_like(steps) or steps < 1:
             raise ValueError(f"CommandShaper.ramp steps must be an integer >= 1; got {steps!r}")
         references = {"v_ref": v_ref, "phi_ref": phi_ref}
         for name, value in references.items():
@@ -181,7 +181,7 @@ class CommandShaper:
                                  f"got shape {np.shape(value)}")
         v_ref, phi_ref = (np.ascontiguousarray(np.broadcast_to(np.asarray(r, dtype=float), (n,)))
                           for r in references.values())
-        kernels = acceleration.kernels()
+        kernels = kernel_seam.kernels()
         if kernels is None:
             shaped = [self.step(v_ref, phi_ref, dt) for _ in range(steps)]
             return np.array([s[0] for s in shaped]), np.array([s[1] for s in shaped])

@@ -6,6 +6,18 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
+
+def is_integer(value: Any) -> bool:
+    """A Python int, not a bool: what a parameter field holds (plain data that goes into JSON)."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def is_integer_like(value: Any) -> bool:
+    """A Python or numpy int, not a bool: what a function argument may be (a seed drawn by numpy)."""
+    return isinstance(value, int | np.integer) and not isinstance(value, bool)
+
 
 def is_finite_number(value: Any) -> bool:
     """A real int or float (not a bool) that is finite."""

@@ -11,9 +11,9 @@ A control step, per HAV (the numbered comments in `decide` follow it):
   3. build the six context maps;
   4. merge them (Algorithm 1), upsample, take the argmax;
   5. re-check the executed action against both danger behaviors (upsampling can lift an action that
-     lies between blocked grid points); if it fails, take the best unblocked grid action (SPEC 4).
+     lies between blocked grid points); if it fails, take the best unblocked grid action.
 
-With `ControllerParams.physical` set (ours, SPEC 7a; `pj_core.params.PhysicalParams`) steps 2-5 check
+With `ControllerParams.physical` set (ours, opt-in: `pj_core.params.PhysicalParams`) steps 2-5 check
 each action as the escape it leaves: a braking rollout (latency, braking deceleration, steering ramp)
 against the others swept along their velocities, estimated from the previous observation's positions;
 articulation predicted along it; friction; a goal slowdown. When every moving action is blocked the HAV
@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from pj_core import acceleration, budget, kinematics
+from pj_core import budget, kernel_seam, kinematics
 from pj_core.behaviors.braking import braking_rollout, braking_sweeps, clearance_danger, swept_gaps
 from pj_core.behaviors.collision import collision_danger
 from pj_core.behaviors.evade import evade_interest, separation_penalty
@@ -50,7 +50,10 @@ from pj_core.path_follow import PathFollower
 from pj_core.vehicle import HAVGeometry, articulation, pad_lengths
 from pj_core.world import World
 
-MAP_NAMES = ("goal", "straighten", "evade", "progress", "jackknife", "collision")
+INTEREST_NAMES = ("goal", "straighten", "evade", "progress")
+"""The interest maps, in the order of their weights in the merge."""
+
+MAP_NAMES = (*INTEREST_NAMES, "jackknife", "collision")
 """Context maps in `Decision.maps`, interest maps first, then danger maps."""
 
 PHYSICAL_MAP_NAMES = ("friction", "goal_speed")
@@ -109,6 +112,26 @@ class Decision:
     filtered: np.ndarray | None = None
 
 
+@dataclass
+class _Step:
+    """Steps 2-5 of one control step for the active HAVs (k of them): the maps, Algorithm 1's choice, the re-check.
+
+    maps            name -> (k, n_v, n_φ) context maps;  blocked, filtered  (k, n_v, n_φ) B and C_F
+    speed, steering (k,) the executed action;  failed  (k,) the upsampled action failed its re-check
+    neighbour_near  (k,) another HAV is within reach of the evade rollouts
+    waiting         the physical controller's first step (no velocities known): blocked is a wait, not a deadlock
+    """
+
+    maps: dict[str, np.ndarray]
+    blocked: np.ndarray
+    filtered: np.ndarray
+    speed: np.ndarray
+    steering: np.ndarray
+    failed: np.ndarray
+    neighbour_near: np.ndarray
+    waiting: bool
+
+
 class PreventJack:
     """Prevent-Jack for a fleet of HAVs.
 
@@ -147,7 +170,7 @@ class PreventJack:
         curvature = np.tan(self.grid.steerings)[None, :] / self.lengths[:, :1]
         self.local_rollouts = kinematics.arc_samples(np.zeros(2), 0.0, curvature, distances)
         self._set_limits(limits)
-        kernels = acceleration.kernels()
+        kernels = kernel_seam.kernels()
         self.compiled = kernels.compiled_decide(self) if kernels is not None else None
         """The compiled control step (pj_kernels.compiled, PJ_KERNELS), None = numpy only."""
         self.reset()
@@ -259,162 +282,187 @@ class PreventJack:
 
     # -- the whole step -----------------------------------------------------------------------------
     def decide(self, obs: Observation, with_maps: bool = False) -> Decision:
-        """The action every active HAV executes next (Algorithm 1 with the re-check of SPEC 4)."""
+        """The action every active HAV executes next (Algorithm 1, the executed action re-checked): the path
+        follower for all (step 1), then steps 2-5 of the paper's controller (`_paper_step`) or of the physical one
+        (`_physical_step`), the fleet's decision put together from them (`_decision`)."""
         if self.compiled is not None:  # the same step on compiled kernels (pj_kernels.compiled)
             if not with_maps:
                 return Decision(**self.compiled.decide(obs))
             self.compiled.hand_over()
-        params, grid = self.params, self.grid
-        n = len(self.geometries)
-        n_v, n_phi = grid.shape
         index = np.flatnonzero(obs.active)
         if self.last_speed is not None:
             self.standstill_steps = np.where(self.last_speed == 0, self.standstill_steps + 1, 0)
 
         # 1. Dubins goal attraction: the path follower's steering.
         target, cross_track, heading_error, replanned = self._follow(obs, index)
-
-        # 2. Rollouts. They are in distance, so every v > 0 action with the same φ takes the same path:
-        #    roll out the n_φ steering values and share them across speeds. A rollout stays within its
-        #    lookahead of the rear axle, so neighbours further away than d_i + d_h + lookahead cannot enter
-        #    a map: when no HAV has one that close, the rollout is skipped and the map is exact anyway.
-        #    The physical controller rolls out every action as its braking escape instead (see `_physical`).
-        physical = params.physical
-        # The physical controller's first step knows no velocities and assumes the others may be coming at
-        # full speed: what that blocks is a wait for the first estimate, not a deadlock.
-        first_wait = physical is not None and self._motion_unknown()
-        positions, radii, world = obs.rear_axle, self.radii, self.world
         gap = self._gaps(obs, index)  # (k, H) current separations g = ‖p_i − p_h‖ − d_{i,h}, inf to oneself
-        if physical is None:
-            jack = self._jackknife_danger(obs, index, self.action_speed, self.action_steering)
-            may_collide = bool((gap <= params.collision.lookahead).any())
+        if self.params.physical is None:
+            step = self._paper_step(obs, index, target, gap)
         else:
-            may_collide = False
-            velocities = self._velocities(obs)
-            goal_distance = world.distance(positions[index], obs.goals[index, :2])
-            # Only the moving actions: a v = 0 action is never blocked. The articulation prediction, the
-            # costly part, comes after the interest maps (below).
-            go = self.action_speed > 0
-            moving_actions = (np.broadcast_to(self.action_speed[go], (len(index), go.sum())),
-                              np.broadcast_to(self.action_steering[go], (len(index), go.sum())))
-            dangers = {}
-            for name, danger in self._physical(obs, index, *moving_actions, gap, velocities, goal_distance).items():
-                dangers[name] = np.zeros((len(index), n_v * n_phi))
-                dangers[name][:, go] = danger
-            jack = np.zeros((len(index), n_v * n_phi))
-        neighbour_near = (gap < params.evade.band + params.evade.lookahead).any(axis=1)  # (k,)
-        may_evade = bool(neighbour_near.any())
-        samples = self._rollouts(obs, index) if (may_collide or may_evade) else None
-        K = len(self.collision_distances)
+            step = self._physical_step(obs, index, target, gap)
+        return self._decision(obs, index, step, target, cross_track, heading_error, replanned, with_maps)
 
-        # 3. Context maps, (len(index), n_v, n_φ) each. A v = 0 action stays put: it is never blocked and
-        #    its evade interest is that of the current position.
-        moving = grid.speeds > 0
+    def _paper_step(self, obs: Observation, index, target, gap) -> _Step:
+        """Steps 2-5 of the paper's controller for the active HAVs `index` (target φ_C, gap: (k, H))."""
+        params, (n_v, n_phi) = self.params, self.grid.shape
+        # 2. Rollouts. They are in distance, so every v > 0 action with the same φ takes the same path: roll out
+        #    the n_φ steering values and share them across speeds. A rollout stays within its lookahead of the
+        #    rear axle, so neighbours further away than d_i + d_h + lookahead cannot enter a map: when no HAV has
+        #    one that close, the rollout is skipped and the map is exact anyway.
+        jack = self._jackknife_danger(obs, index, self.action_speed, self.action_steering)
+        may_collide = bool((gap <= params.collision.lookahead).any())
+        samples, neighbour_near = self._near_rollouts(obs, index, gap, may_collide)
+
+        # 3. Context maps, (k, n_v, n_φ) each. A v = 0 action stays put: it is never blocked.
         collision = np.zeros((len(index), n_v, n_phi))
         if may_collide:
-            collision[:, moving, :] = collision_danger(samples[:, :, :K], index, positions, radii, world)[:, None, :]
-        elif physical is not None:
-            collision = dangers["collision"].reshape(len(index), n_v, n_phi)
+            K = len(self.collision_distances)
+            collision[:, self.grid.speeds > 0, :] = collision_danger(samples[:, :, :K], index, obs.rear_axle,
+                                                                     self.radii, self.world)[:, None, :]
+        maps = self._interest_maps(obs, index, target, gap, samples, neighbour_near, params.grid.v_max)
+        maps["jackknife"], maps["collision"] = jack.reshape(len(index), n_v, n_phi), collision
+
+        # 4. Merge and select (Algorithm 1).
+        blocked, filtered, speed, steering = self._merge_select(maps, ("jackknife", "collision"))
+
+        # 5. Re-check the executed action; fall back to the best unblocked grid action; stand when all is blocked.
+        failed = self._fails_danger(obs, index, speed, steering, may_collide)
+        speed, steering = self._fallback(failed, blocked, filtered, speed, steering)
+        all_blocked = blocked.reshape(len(index), -1).all(axis=1)
+        speed, steering = np.where(all_blocked, 0.0, speed), np.where(all_blocked, 0.0, steering)
+        return _Step(maps, blocked, filtered, speed, steering, failed, neighbour_near, waiting=False)
+
+    def _physical_step(self, obs: Observation, index, target, gap) -> _Step:
+        """Steps 2-5 of the physical controller (ours, opt-in) for the active HAVs `index`: every action checked
+        as the escape it leaves (`_physical`), articulation predicted along it, the command shaped."""
+        params, (n_v, n_phi) = self.params, self.grid.shape
+        # The first step knows no velocities and assumes the others may be coming at full speed: what that
+        # blocks is a wait for the first estimate, not a deadlock.
+        waiting = self._motion_unknown()
+        velocities = self._velocities(obs)
+        goal_distance = self.world.distance(obs.rear_axle[index], obs.goals[index, :2])
+        # 2. Braking rollouts of the moving actions only (a v = 0 action is never blocked); the articulation
+        #    prediction, the costly part, comes after the interest maps.
+        go = self.action_speed > 0
+        moving_actions = (np.broadcast_to(self.action_speed[go], (len(index), go.sum())),
+                          np.broadcast_to(self.action_steering[go], (len(index), go.sum())))
+        dangers = {}
+        for name, danger in self._physical(obs, index, *moving_actions, gap, velocities, goal_distance).items():
+            dangers[name] = np.zeros((len(index), n_v * n_phi))
+            dangers[name][:, go] = danger
+        samples, neighbour_near = self._near_rollouts(obs, index, gap, may_collide=False)
+
+        # 3. Context maps: the goal attraction slowed by the friction-feasible curve speed.
+        v_goal = curve_speed(target[index], self.lengths[index, 0], self.lateral_acceleration[index],
+                             params.grid.v_max)
+        maps = self._interest_maps(obs, index, target, gap, samples, neighbour_near, v_goal)
+        maps["jackknife"] = np.zeros((len(index), n_v, n_phi))
+        for name in ("collision", *PHYSICAL_MAP_NAMES):
+            maps[name] = dangers[name].reshape(len(index), n_v, n_phi)
+        # The action Algorithm 1 would pick if nothing jackknifed is predicted together with the grid (one
+        # batch); when it is also the action picked, its re-check needs no further rollout.
+        _, _, candidate_speed, candidate_steering = self._merge_select(maps, ("collision", *PHYSICAL_MAP_NAMES))
+        predicted = self._predicted_jackknife(obs, index,
+                                              np.concatenate([moving_actions[0], candidate_speed[:, None]], 1),
+                                              np.concatenate([moving_actions[1], candidate_steering[:, None]], 1))
+        maps["jackknife"][:, go.reshape(n_v, n_phi)] = predicted[:, :-1]
+
+        # 4. Merge and select (Algorithm 1).
+        blocked, filtered, speed, steering = self._merge_select(maps, ("jackknife", "collision", *PHYSICAL_MAP_NAMES))
+
+        # 5. Re-check the executed action as an escape; fall back to the best unblocked grid action; brake along
+        #    the escape when every moving action is blocked, the command shaped.
+        rechecked = self._physical(obs, index, speed[:, None], steering[:, None], gap, velocities, goal_distance)
+        jackknife = predicted[:, -1].copy()
+        other = np.flatnonzero((speed != candidate_speed) | (steering != candidate_steering))
+        if len(other):
+            jackknife[other] = self._predicted_jackknife(obs, index[other], speed[other, None],
+                                                         steering[other, None])[:, 0]
+        failed = np.any([danger[:, 0] > params.danger_threshold for danger in rechecked.values()]
+                        + [jackknife > params.danger_threshold], axis=0)
+        speed, steering = self._fallback(failed, blocked, filtered, speed, steering)
+        speed, steering = self._physical_command(index, speed, steering, blocked[:, self.grid.speeds > 0, :])
+        self.previous_positions = obs.rear_axle.copy()
+        return _Step(maps, blocked, filtered, speed, steering, failed, neighbour_near, waiting)
+
+    # -- the parts both steps share ------------------------------------------------------------------
+    def _near_rollouts(self, obs: Observation, index, gap, may_collide: bool):
+        """(rollout samples (k, n_φ, K + 1, 2) or None, neighbour_near (k,)): the grid steerings' rollouts, only
+        when some HAV could meet another within the collision lookahead or the evade band."""
+        neighbour_near = (gap < self.params.evade.band + self.params.evade.lookahead).any(axis=1)  # (k,)
+        samples = self._rollouts(obs, index) if (may_collide or neighbour_near.any()) else None
+        return samples, neighbour_near
+
+    def _interest_maps(self, obs: Observation, index, target, gap, samples, neighbour_near,
+                       v_goal) -> dict[str, np.ndarray]:
+        """The four interest maps (k, n_v, n_φ): goal (centred on (φ_C, v_goal)), straighten, evade, progress.
+        A v = 0 action stays put: its evade interest is that of the current position."""
+        params, grid = self.params, self.grid
+        n_v, n_phi = grid.shape
+        moving = grid.speeds > 0
         evade = np.ones((len(index), n_v, n_phi))
-        if may_evade:
-            evade[:, moving, :] = evade_interest(samples[:, :, K], index, positions, radii, world,
+        if neighbour_near.any():
+            K = len(self.collision_distances)
+            evade[:, moving, :] = evade_interest(samples[:, :, K], index, obs.rear_axle, self.radii, self.world,
                                                  params.evade)[:, None, :]
             standing_penalty = separation_penalty(gap, params.evade).sum(axis=-1)
             evade[:, ~moving, :] = np.maximum(0.0, 1.0 - standing_penalty)[:, None, None]
         current_articulation = articulation(obs.headings[index, : self.n_segments])
-        maps = {
-            "goal": goal_interest(target[index], grid.speeds, grid.steerings, params.grid.v_max if params.physical
-                                  is None else curve_speed(target[index], self.lengths[index, 0],
-                                                           self.lateral_acceleration[index], params.grid.v_max),
-                                  params.goal),
+        return {
+            "goal": goal_interest(target[index], grid.speeds, grid.steerings, v_goal, params.goal),
             "straighten": straighten_interest(current_articulation, self.valid[index], n_v, grid.steerings,
                                               params.straighten),
             "evade": evade,
             "progress": progress_interest(self.standstill_steps[index], grid.speeds, n_phi, params.progress),
-            "jackknife": jack.reshape(len(index), n_v, n_phi),
-            "collision": collision,
         }
-        danger_names = ["jackknife", "collision"]
-        if physical is not None:
-            for name in PHYSICAL_MAP_NAMES:
-                maps[name] = dangers[name].reshape(len(index), n_v, n_phi)
-            danger_names = ["collision", *PHYSICAL_MAP_NAMES]
-        weights = (params.goal.weight, params.straighten.weight, params.evade.weight, params.progress.weight)
-        if physical is not None:
-            # The action Algorithm 1 would pick if nothing jackknifed is predicted together with the grid
-            # (one batch); when it is also the action picked, its re-check needs no further rollout.
-            _, candidate_filtered = merge([maps[name] for name in danger_names],
-                                          [maps["goal"], maps["straighten"], maps["evade"], maps["progress"]],
-                                          weights, params.danger_threshold)
-            cp, cq = argmax_prefer_fast(self.upsampler(candidate_filtered))
-            candidate = (grid.fine_speeds[cp], grid.fine_steerings[cq])
-            predicted = self._predicted_jackknife(obs, index,
-                                                  np.concatenate([moving_actions[0], candidate[0][:, None]], 1),
-                                                  np.concatenate([moving_actions[1], candidate[1][:, None]], 1))
-            maps["jackknife"][:, go.reshape(n_v, n_phi)] = predicted[:, :-1]
-            danger_names = ["jackknife", *danger_names]
 
-        # 4. Merge and select (Algorithm 1).
-        blocked, filtered = merge([maps[name] for name in danger_names],
-                                  [maps["goal"], maps["straighten"], maps["evade"], maps["progress"]],
+    def _merge_select(self, maps: dict[str, np.ndarray], dangers: Sequence[str]):
+        """Algorithm 1 over the named danger maps and the four interest maps: (B, C_F, v, φ), the block mask and
+        the filtered interest (k, n_v, n_φ) and the argmax of the upsampled C_F (k,) each (ties to the faster)."""
+        params, grid = self.params, self.grid
+        weights = (params.goal.weight, params.straighten.weight, params.evade.weight, params.progress.weight)
+        blocked, filtered = merge([maps[name] for name in dangers], [maps[name] for name in INTEREST_NAMES],
                                   weights, params.danger_threshold)
         p, q = argmax_prefer_fast(self.upsampler(filtered))
-        speed = grid.fine_speeds[p]
-        steering = grid.fine_steerings[q]
-        all_blocked = blocked.reshape(len(index), -1).all(axis=1)
+        return blocked, filtered, grid.fine_speeds[p], grid.fine_steerings[q]
 
-        # 5. Re-check the executed action; fall back to the best unblocked grid action.
-        if physical is None:
-            failed = self._fails_danger(obs, index, speed, steering, may_collide)
-        else:
-            rechecked = self._physical(obs, index, speed[:, None], steering[:, None], gap, velocities, goal_distance)
-            jackknife = predicted[:, -1].copy()
-            other = np.flatnonzero((speed != candidate[0]) | (steering != candidate[1]))
-            if len(other):
-                jackknife[other] = self._predicted_jackknife(obs, index[other], speed[other, None],
-                                                             steering[other, None])[:, 0]
-            failed = np.any([danger[:, 0] > params.danger_threshold for danger in rechecked.values()]
-                            + [jackknife > params.danger_threshold], axis=0)
-        if failed.any():
-            best_m, best_n = argmax_prefer_fast(np.where(blocked, -np.inf, filtered))
-            speed = np.where(failed, grid.speeds[best_m], speed)
-            steering = np.where(failed, grid.steerings[best_n], steering)
-        if physical is None:
-            speed = np.where(all_blocked, 0.0, speed)
-            steering = np.where(all_blocked, 0.0, steering)
-        else:
-            speed, steering = self._physical_command(index, speed, steering, blocked[:, moving, :])
-            self.previous_positions = positions.copy()
+    def _fallback(self, failed, blocked, filtered, speed, steering):
+        """Where the executed action failed its re-check, the best unblocked grid action instead."""
+        if not failed.any():
+            return speed, steering
+        best_m, best_n = argmax_prefer_fast(np.where(blocked, -np.inf, filtered))
+        return (np.where(failed, self.grid.speeds[best_m], speed),
+                np.where(failed, self.grid.steerings[best_n], steering))
 
-        out_speed, out_steering = np.zeros(n), np.zeros(n)
-        out_speed[index], out_steering[index] = speed, steering
-        out_blocked = np.zeros((n, n_v, n_phi), dtype=bool)
-        out_blocked[index] = blocked
-        out_failed = np.zeros(n, dtype=bool)
-        out_failed[index] = failed
+    def _decision(self, obs: Observation, index, step: _Step, target, cross_track, heading_error, replanned,
+                  with_maps: bool) -> Decision:
+        """The fleet's Decision from the active HAVs' step: every array padded back to (H, …), 0 for the others."""
+        params, grid = self.params, self.grid
+        n = len(self.geometries)
+
+        def fleet(values, dtype=float):
+            out = np.zeros((n, *np.shape(values)[1:]), dtype=dtype)
+            out[index] = values
+            return out
+
+        speed, steering = fleet(step.speed), fleet(step.steering)
+        blocked = fleet(step.blocked, bool)
         cell = 2 * params.grid.phi_max / (params.grid.n_phi_int - 1)
-        out_evading = np.zeros(n, dtype=bool)
-        out_evading[index] = neighbour_near & (np.abs(steering - target[index]) > cell)
-        self.last_speed = out_speed
-        self.last_steering = out_steering
+        self.last_speed, self.last_steering = speed, steering
         decision = Decision(
-            speed=out_speed, steering=out_steering, blocked=out_blocked,
-            moving_blocked=out_blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active
-            & (not first_wait),
-            replanned=replanned, rechecked_failed=out_failed,
+            speed=speed, steering=steering, blocked=blocked,
+            moving_blocked=blocked[:, grid.speeds > 0, :].reshape(n, -1).all(axis=1) & obs.active
+            & (not step.waiting),
+            replanned=replanned, rechecked_failed=fleet(step.failed, bool),
             cross_track_error=cross_track, heading_error=heading_error, goal_steering=target,
-            evading=out_evading,
+            evading=fleet(step.neighbour_near & (np.abs(step.steering - target[index]) > cell), bool),
         )
         if with_maps:
-            decision.filtered = np.zeros((n, n_v, n_phi))
-            decision.filtered[index] = filtered
-            for name, values in maps.items():
-                full = np.zeros((n, n_v, n_phi))
-                full[index] = values
-                decision.maps[name] = full
+            decision.filtered = fleet(step.filtered)
+            decision.maps = {name: fleet(values) for name, values in step.maps.items()}
         return decision
 
-    # -- the physical controller (SPEC 7a) -----------------------------------------------------------
+    # -- the physical controller (ours, opt-in) -----------------------------------------------------------
     def _velocities(self, obs: Observation):
         """(H, 2) rear-axle velocities [m/s] from the previous observation's positions; 0 at the first step."""
         if self.previous_positions is None or not self.params.physical.closing_motion:

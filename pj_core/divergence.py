@@ -1,7 +1,7 @@
 """How far one run's paths diverge from another's: the paper's Gazebo comparison (5.3) as numbers.
 
 The kinematic twin accelerates instantly; a physical vehicle with acceleration limit a starting from rest
-trails it by about v²/(2a) for the rest of the run (4 m at 4 m/s and 2 m/s², SPEC 7). Time-aligned errors
+trails it by about v²/(2a) for the rest of the run (4 m at 4 m/s and 2 m/s², docs/comparison.md). Time-aligned errors
 therefore measure timing more than path shape, and a shape measure taken over a time window inherits
 the same bias: over the first k steps the slower run has driven v²/(2a) less, so the Fréchet distance of
 the two windows is at least that difference of path lengths even when both drive the very same curve.
@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.distance import directed_hausdorff as _scipy_directed_hausdorff
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 
 FRECHET_POINTS = 1500
 """Equal-arc paths are resampled to at most this many points (the Fréchet distance is O(M·N) in memory)."""
@@ -78,14 +78,14 @@ def discrete_frechet(path_a, path_b) -> float:
 
     c(i, j) = max(d(a_i, b_j), min(c(i−1, j), c(i, j−1), c(i−1, j−1))), filled one anti-diagonal i + j = k
     at a time so that each diagonal is one numpy operation: O(M·N) work, O(M + N) Python steps
-    (about 0.2 s for two 2,000-point paths, SPEC 9). With the compiled kernels installed (pj_core.acceleration)
-    and finite paths, the same recurrence row by row in one compiled loop: the same value, ~100× faster.
+    (about 0.2 s for two 2,000-point paths). With the compiled kernels installed (pj_core.kernel_seam) and finite
+    paths, the same recurrence row by row in one compiled loop: the same value, ~100× faster.
     """
     a, b = np.asarray(path_a, dtype=float), np.asarray(path_b, dtype=float)
     m, n = len(a), len(b)
     if m == 0 or n == 0:
         raise ValueError("discrete_frechet needs two non-empty paths")
-    kernels = acceleration.kernels()
+    kernels = kernel_seam.kernels()
     if kernels is not None and np.isfinite(a).all() and np.isfinite(b).all():  # the same value, compiled
         return float(kernels.discrete_frechet(np.ascontiguousarray(a[:, :2]), np.ascontiguousarray(b[:, :2])))
     distance = np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1])

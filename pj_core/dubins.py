@@ -47,7 +47,7 @@ from functools import cached_property
 
 import numpy as np
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 
 WORDS: tuple[str, ...] = ("LSL", "RSR", "LSR", "RSL", "LRL", "RLR")
 """The six Dubins words, in the order `plan_all` evaluates them."""
@@ -168,7 +168,7 @@ class DubinsPath:
         if not (isinstance(step, int | float) and math.isfinite(step) and step > 0):
             raise ValueError(f"step must be a finite sample spacing > 0 m; got {step!r}")
         n = max(1, math.ceil(self.length / step - 1e-9))
-        kernels = acceleration.kernels()
+        kernels = kernel_seam.kernels()
         if kernels is not None:  # the same samples, compiled (pj_kernels.kernels.sample_path)
             return kernels.sample_path(np.asarray(self.segment_starts, dtype=float), np.asarray(self.turn_signs),
                                        np.cumsum((0.0, *self.segment_lengths)), self.radius, self.length, n)
@@ -239,7 +239,7 @@ def plan_all(start, goal, radius) -> dict[str, DubinsPath]:
 
 def plan(start, goal, radius) -> DubinsPath:
     """The shortest Dubins path from start to goal (x [m], y [m], Θ [rad]) with arc radius R [m]."""
-    kernels = acceleration.kernels()
+    kernels = kernel_seam.kernels()
     if kernels is not None:  # the same path, compiled (pj_kernels.kernels.dubins_plan)
         start, goal, radius = _check_pose("start", start), _check_pose("goal", goal), _check_radius(radius)
         word, *lengths = kernels.dubins_plan(*start, *goal, radius)

@@ -9,7 +9,7 @@ Trailers: eq. 2 is integrated with classic RK4 over the headings, vectorized ove
 towing speed of trailer j is v0 · Π_{k<j} cos δ_k, a cumulative product), with the truck's heading rate
 v0 κ constant over the step. One RK4 step per 0.05 s control step agrees with a 0.1 ms RK4 reference to
 about 1e-7 rad at 4 m/s for 2 m trailers articulated by 1 rad, where plain Euler is off by 5e-3 rad
-(SPEC 3; tests/test_kinematics.py). Every operation broadcasts over leading axes, so the behaviors roll
+(tests/test_kinematics.py). Every operation broadcasts over leading axes, so the behaviors roll
 out all actions of all HAVs in one call.
 """
 

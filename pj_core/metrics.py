@@ -1,4 +1,4 @@
-"""Per-step safety checks and per-run metrics of the kinematic twin (SPEC 5, paper 5.1 "Metrics").
+"""Per-step safety checks and per-run metrics of the kinematic twin (paper 5.1, "Metrics").
 
     jackknife event        a HAV enters a state with some |δ_j| > δ^max (eq. 3)
     collision event        two footprints start to overlap (eq. 5, potential collision)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from pj_core.checks import is_finite_number
+from pj_core.checks import is_finite_number, is_integer
 from pj_core.checks import require as _require
 from pj_core.checks import require_non_negative as _non_negative
 from pj_core.checks import require_positive as _positive
@@ -133,7 +133,8 @@ class StraightenParams:
     """Straightening attraction (paper 4.2.2, eq. 12-13).
 
     decay       0.2  [-]  joint weight j^−decay
-    normalize   bool      divide I_J by 2·Σ_j j^−decay so that it lies in [0, 1) (SPEC 4, item 3)
+    normalize   bool      divide I_J by 2·Σ_j j^−decay so that it lies in [0, 1) (the paper's raw sum reaches 0.59
+                          on a straight 8-trailer HAV)
     weight      w    [-]  weight in the interest sum
     """
 
@@ -203,7 +204,7 @@ class ProgressParams:
 
 @dataclass(frozen=True)
 class VehicleLimits:
-    """One HAV's physical limits, as the physical controller uses them (SPEC 7a, `PhysicalParams`).
+    """One HAV's physical limits, as the physical controller uses them (`PhysicalParams`).
 
     braking_deceleration  a_b      [m/s²]   deceleration the HAV brakes at once the latency has passed
     braking_latency       t_l      [s]      time from the command to the start of braking
@@ -232,7 +233,7 @@ def _check_limits(limits, owner: str) -> None:
 
 @dataclass(frozen=True)
 class PhysicalParams:
-    """The physical controller, an extension of ours (SPEC 7a; off unless a preset sets it).
+    """The physical controller, an extension of ours (off unless a preset sets it).
 
     The paper's collision check rolls the rear axle 2 m out with the action held and the others held
     where they are: it assumes an instant stop. Here each action is checked as the escape it leaves:
@@ -335,7 +336,7 @@ class ControllerParams:
     evade: EvadeParams = field(default_factory=EvadeParams)
     progress: ProgressParams = field(default_factory=ProgressParams)
     physical: PhysicalParams | None = None
-    """The physical controller (SPEC 7a), None = the paper's controller; absent from `to_dict` when None."""
+    """The physical controller, None = the paper's controller; absent from `to_dict` when None."""
 
     def __post_init__(self) -> None:
         _positive("ControllerParams", dt=self.dt)
@@ -362,16 +363,48 @@ class ControllerParams:
         return data
 
     def replace(self, path: str, value: Any) -> ControllerParams:
-        """A copy with one nested field changed, e.g. ``params.replace("evade.weight", 3.0)``."""
-        head, _, rest = path.partition(".")
-        if not rest:
-            return dataclasses.replace(self, **{head: value})
-        child = getattr(self, head)
-        return dataclasses.replace(self, **{head: dataclasses.replace(child, **{rest: value})})
+        """A copy with one nested field changed, e.g. ``params.replace("evade.weight", 3.0)`` (`with_field`)."""
+        return with_field(self, path, value)
+
+    def get(self, path: str) -> Any:
+        """The value of one nested field, e.g. ``params.get("evade.weight")`` (`field_value`)."""
+        return field_value(self, path)
+
+
+def _field_names(obj) -> list[str]:
+    return [item.name for item in dataclasses.fields(obj)]
+
+
+def field_value(obj, path: str) -> Any:
+    """The value of a dotted field path of nested dataclasses, e.g. ``field_value(params, "evade.weight")``;
+    ValueError naming the path and the fields there are."""
+    value = obj
+    for depth, part in enumerate(path.split(".")):
+        if not dataclasses.is_dataclass(value) or part not in _field_names(value):
+            where = ".".join(path.split(".")[:depth]) or type(obj).__name__
+            known = ", ".join(_field_names(value)) if dataclasses.is_dataclass(value) else f"none ({value!r})"
+            raise ValueError(f"unknown field {path!r}: {where} has the fields {known}")
+        value = getattr(value, part)
+    return value
+
+
+def with_field(obj, path: str, value: Any):
+    """A copy of nested frozen dataclasses with one dotted field replaced, each rebuilt with `dataclasses.replace`
+    (so every level checks its values); ValueError naming an unknown path."""
+    head, _, rest = path.partition(".")
+    field_value(obj, head)  # an unknown name raises, naming the known ones
+    if not rest:
+        return dataclasses.replace(obj, **{head: value})
+    child = getattr(obj, head)
+    if child is None:
+        raise ValueError(f"{type(obj).__name__}.{head} is None: {path!r} has nothing to set (a preset that has a "
+                         f"{head!r} section sets it)")
+    field_value(child, rest)
+    return dataclasses.replace(obj, **{head: with_field(child, rest, value)})
 
 
 def _int(value: Any) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
+    return is_integer(value)
 
 
 _OPTIONAL_SECTIONS = {"physical": PhysicalParams}
@@ -381,7 +414,7 @@ RETIRED = {("ControllerParams.physical", "escape_distance"): 0.0}
 """Fields that are gone, each with the value that turned it off: files written while it existed (study folders,
 saved presets) still load when they hold that value, and any other value is an error naming the field.
 escape_distance (d_esc, an action inside the clearance could also end further away when held over d_esc) was an
-experiment of issue 9 that was not kept (docs/comparison.md, commit 285593b)."""
+experiment that was not kept (docs/comparison.md, commit 285593b)."""
 
 
 def without_retired(data: Any) -> Any:

@@ -1,4 +1,4 @@
-"""The controller protocol: what any controller of the testbed receives and returns (SPEC 7a: ours).
+"""The controller protocol: what any controller of the testbed receives and returns (ours).
 
 Every simulator (the ideal twin `pj_core.twin`, the actuated twin `pj_core.actuated_twin`, the physics scene
 `pj_mujoco.sim.scene`) drives a fleet with one `Controller` and judges the run with `pj_core.run.RunMonitor`.
@@ -50,7 +50,7 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.controller import Decision, Observation, PreventJack
 from pj_core.params import ControllerParams, GridParams, VehicleLimits
 from pj_core.vehicle import HAVGeometry
@@ -294,7 +294,7 @@ def checked_decision(controller, observation: Observation, step: int, limits: Gr
     else:
         decision = controller.decide(observation)
     n = len(observation.active)
-    kernels = acceleration.kernels()
+    kernels = kernel_seam.kernels()
     if (type(decision) is Decision and kernels is not None
             and kernels.commands_within(decision.speed, decision.steering, n, limits.v_max + LIMIT_TOLERANCE,
                                         limits.phi_max + LIMIT_TOLERANCE, LIMIT_TOLERANCE)):

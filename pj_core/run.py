@@ -1,4 +1,4 @@
-"""The run judge, the same for every simulator (SPEC 5): goals, arrival, safety events, outcome, trace.
+"""The run judge, the same for every simulator: goals, arrival, safety events, outcome, trace.
 
 A HAV whose rear axle is within `arrival_distance` of its goal with heading within `arrival_heading` has
 arrived: it stands still and stays an obstacle. When all HAVs have arrived, all get their next goal. A
@@ -17,7 +17,7 @@ columns it has `phi_goal` (φ_C, the goal attraction's steering) and `evading` (
 only): ``pandas.DataFrame(result.trace)`` makes it a table.
 
 A simulator owns a `FleetState`, asks a `RunMonitor` what the fleet observes before each control step,
-hands it the decision, and lets it judge the state after the step (`pj_core.twin`, `pj_mujoco.scene`).
+hands it the decision, and lets it judge the state after the step (`pj_core.twin`, `pj_mujoco.sim.scene`).
 """
 
 from __future__ import annotations
@@ -29,9 +29,10 @@ from typing import Any
 
 import numpy as np
 
-from pj_core import acceleration, budget, metrics
-from pj_core.checks import is_finite_number, require
+from pj_core import budget, kernel_seam, metrics
+from pj_core.checks import is_finite_number, is_integer, require
 from pj_core.controller import Decision, Observation
+from pj_core.events import SAFETY_EVENTS, Event, EventKind, Outcome
 from pj_core.params import ControllerParams
 from pj_core.scenario import Scenario
 from pj_core.vehicle import MAX_TRAILERS, articulation, pad_lengths, wrap_angle
@@ -59,7 +60,7 @@ class RunParams:
     arrival_heading: float = math.radians(15.0)
 
     def __post_init__(self) -> None:
-        require(isinstance(self.max_steps, int) and not isinstance(self.max_steps, bool)
+        require(is_integer(self.max_steps)
                 and 1 <= self.max_steps <= MAX_STEPS, "RunParams", "max_steps", self.max_steps,
                 f"an integer in [1, {MAX_STEPS}]")
         require(is_finite_number(self.arrival_distance) and self.arrival_distance > 0, "RunParams",
@@ -74,7 +75,7 @@ class RunResult:
 
     summary: dict[str, Any]
     trace: dict[str, np.ndarray]
-    events: list[dict[str, Any]] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
     paths: list[dict[str, Any]] = field(default_factory=list)
     """Each planned Dubins path: {"step", "hav", "xy": (M, 2)} (only with a trace)."""
     context_maps: dict[str, Any] | None = None
@@ -82,8 +83,8 @@ class RunResult:
     `context_hav` ((T, n_v, n_φ) each), and "fleet_filtered", "fleet_blocked" (T, H, n_v, n_φ) of every HAV."""
 
     @property
-    def outcome(self) -> str:
-        return self.summary["outcome"]
+    def outcome(self) -> Outcome:
+        return Outcome(self.summary["outcome"])
 
 
 class FleetState:
@@ -122,8 +123,9 @@ class RunMonitor:
         self.was_blocked = np.zeros(n, dtype=bool)
         self.overlapping: set[tuple[int, int]] = set()
         self.chained: set[tuple[int, int]] = set()
-        self.counts = {"jackknife": 0, "collision": 0, "chain": 0, "replans": 0, "rechecks": 0, "blocked": 0}
-        self.events: list[dict[str, Any]] = []
+        self.counts = dict.fromkeys((*EventKind, "rechecks"), 0)
+        """Events booked per kind, and the re-check fallbacks."""
+        self.events: list[Event] = []
         self.record_trace = record_trace
         width = 1 + scenario.max_trailers
         budget.check_run(n, width, params, run.max_steps, record_trace, scenario)
@@ -136,8 +138,8 @@ class RunMonitor:
         self.steps = 0
         self.final_state: FleetState | None = None
         """The state `result` was given: the run's last state (the environments' last observation)."""
-        self.outcome = "livelock"
-        self.kernels = acceleration.kernels()
+        self.outcome = Outcome.LIVELOCK
+        self.kernels = kernel_seam.kernels()
         """The compiled kernels that judge the state (the same tests), None = numpy (PJ_KERNELS)."""
         self._pairs: np.ndarray | None = None
         self._events: np.ndarray | None = None
@@ -161,10 +163,10 @@ class RunMonitor:
                             decision.goal_steering, decision.evading)
         # (each count and event list behind a count: most steps have none of them)
         if np.count_nonzero(decision.replanned):
-            self.counts["replans"] += int(decision.replanned.sum())
+            self.counts[EventKind.REPLAN] += int(decision.replanned.sum())
             followers = getattr(controller, "followers", None)
             for i in np.flatnonzero(decision.replanned):
-                self.events.append({"step": step, "hav": int(i), "event": "replan"})
+                self.events.append(Event(step, int(i), EventKind.REPLAN))
                 follower = followers[i] if followers is not None else None
                 if self.record_trace and follower is not None:
                     self.paths.append({"step": step, "hav": int(i), "xy": follower.samples[::5, :2].copy()})
@@ -172,8 +174,8 @@ class RunMonitor:
             self.counts["rechecks"] += int(decision.rechecked_failed.sum())
         if np.count_nonzero(decision.moving_blocked):
             for i in np.flatnonzero(decision.moving_blocked & ~self.was_blocked):
-                self.counts["blocked"] += 1
-                self.events.append({"step": step, "hav": int(i), "event": "all moving actions blocked"})
+                self.counts[EventKind.BLOCKED] += 1
+                self.events.append(Event(step, int(i), EventKind.BLOCKED))
         self.was_blocked = decision.moving_blocked
         if self.wants_maps and decision.maps:
             self.context_steps.append(step)
@@ -192,8 +194,7 @@ class RunMonitor:
         # Safety: jackknife onsets, footprint and chain overlap onsets.
         now_jackknifed = ((np.abs(articulation(state.headings)) > limit) & state.valid).any(axis=1)
         for i in np.flatnonzero(now_jackknifed & ~self.jackknifed):
-            self.counts["jackknife"] += 1
-            self.events.append({"step": step, "hav": int(i), "event": "jackknife"})
+            self._book(Event(step, int(i), EventKind.JACKKNIFE))
         self.jackknifed = now_jackknifed
         self._book_overlaps(step, state, metrics.overlapping_pairs(state.rear_axle, self.radii, world))
 
@@ -204,7 +205,7 @@ class RunMonitor:
         newly = ~self.arrived & (to_goal <= self.run_params.arrival_distance) & (
             heading_error <= self.run_params.arrival_heading)
         for i in np.flatnonzero(newly):
-            self.events.append({"step": step, "hav": int(i), "event": f"arrived at goal {self.stage}"})
+            self._book(Event(step, int(i), EventKind.ARRIVAL, goal=self.stage))
         self.arrived |= newly
         self.reached += newly
         return self._next_goal_or_end(decision, bool((np.asarray(driven) > STANDSTILL_DISTANCE).any()))
@@ -223,27 +224,28 @@ class RunMonitor:
             self.params.dt, STANDSTILL_DISTANCE, self.distance, self.driving_time, self.arrived, self.reached,
             self.jackknifed, self._events, self._pairs)
         for i in self._events[0, :onsets].tolist():
-            self.counts["jackknife"] += 1
-            self.events.append({"step": step, "hav": i, "event": "jackknife"})
+            self._book(Event(step, i, EventKind.JACKKNIFE))
         if n_pairs or self.overlapping:
             self._book_overlaps(step, state, set(map(tuple, self._pairs[:n_pairs].tolist())))
         for i in self._events[1, :arrivals].tolist():
-            self.events.append({"step": step, "hav": i, "event": f"arrived at goal {self.stage}"})
+            self._book(Event(step, i, EventKind.ARRIVAL, goal=self.stage))
         return self._next_goal_or_end(decision, moved, all_arrived)
 
     def _book_overlaps(self, step: int, state: FleetState, pairs: set[tuple[int, int]]) -> None:
         """Footprint overlap onsets, then chain (eq. 6) overlap onsets among the overlapping pairs."""
         world = self.world
         for pair in sorted(pairs - self.overlapping):
-            self.counts["collision"] += 1
-            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "collision"})
+            self._book(Event(step, pair[0], EventKind.FOOTPRINT, other=pair[1]))
         self.overlapping = pairs
         chains = metrics.chain_pairs(pairs, state.rear_axle, state.headings, state.lengths,
                                      state.n_segments, world) if pairs else set()
         for pair in sorted(chains - self.chained):
-            self.counts["chain"] += 1
-            self.events.append({"step": step, "hav": pair[0], "other": pair[1], "event": "chain_collision"})
+            self._book(Event(step, pair[0], EventKind.CHAIN, other=pair[1]))
         self.chained = chains
+
+    def _book(self, event: Event) -> None:
+        self.counts[event.kind] += 1
+        self.events.append(event)
 
     def _next_goal_or_end(self, decision: Decision, moved: bool, all_arrived: bool | None = None) -> str | None:
         """After the arrivals: the next goal for all, success, deadlock or None (the run goes on)."""
@@ -252,12 +254,12 @@ class RunMonitor:
                 self.stage += 1
                 self.arrived[:] = False
                 return None
-            self.outcome = "success"
+            self.outcome = Outcome.SUCCESS
             return self.outcome
         # Deadlock on physical motion: nobody moved more than STANDSTILL_DISTANCE (in the ideal twin the
         # same as every command v = 0: a moving command covers at least v^max / (n_v^int − 1) · Δt).
         if not moved and decision.moving_blocked[~self.arrived].all():
-            self.outcome = "deadlock"
+            self.outcome = Outcome.DEADLOCK
             return self.outcome
         return None
 
@@ -277,19 +279,16 @@ class RunMonitor:
         deviation = metrics.path_deviation(self.distance, planned)
         complete = self.reached >= self.goals.shape[1]
         summary = {
-            "outcome": self.outcome,
+            "outcome": self.outcome.value,
             "steps": step,
             "dt": dt,
             "sim_time_s": step * dt,
             "wall_time_s": wall,
             "real_time_factor": step * dt / wall if wall > 0 else math.inf,
-            "jackknife_events": self.counts["jackknife"],
-            "collision_events": self.counts["collision"],
-            "chain_collision_events": self.counts["chain"],
-            "replans": self.counts["replans"],
+            **{kind.summary_key: self.counts[kind] for kind in (*SAFETY_EVENTS, EventKind.REPLAN)},
             "recheck_fallbacks": self.counts["rechecks"],
-            "blocked_events": self.counts["blocked"],
-            "affected_fraction": 0.0 if self.outcome == "success" else float(np.mean(~complete)),
+            EventKind.BLOCKED.summary_key: self.counts[EventKind.BLOCKED],
+            "affected_fraction": 0.0 if self.outcome == Outcome.SUCCESS else float(np.mean(~complete)),
             "world": self.world.to_dict(),
             "scenario": scenario.name,
             "seed": scenario.seed,

@@ -1,4 +1,4 @@
-"""Scenarios: which HAVs drive where, in which world (paper 3.4 and 5.1; SPEC 5).
+"""Scenarios: which HAVs drive where, in which world (paper 3.4 and 5.1).
 
 A scenario is a world and a tuple of HAV tasks. Each task is a HAV geometry, a start pose of the
 truck's rear axle (trailers aligned behind it) and consecutive goal poses for the same axle (the paper
@@ -18,7 +18,6 @@ This module is the data; `pj_core.scenario_random` draws random scenarios (paper
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -177,10 +176,6 @@ class Scenario:
                 f"n_trailers must be an integer ≥ the scenario's max_trailers = {self.max_trailers}; "
                 f"got {n_trailers!r}"
             )
-
-    def with_name(self, name: str) -> Scenario:
-        """A copy with another name."""
-        return dataclasses.replace(self, name=name)
 
 
 # --- helpers: poses -------------------------------------------------------------------------------

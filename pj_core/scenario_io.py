@@ -19,6 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from pj_core.checks import is_integer
 from pj_core.scenario import HAVTask, Pose, Scenario
 from pj_core.vehicle import HAVGeometry
 from pj_core.world import World
@@ -48,7 +49,7 @@ def scenario_from_dict(data: Any, resolve_preset: PresetResolver | None = None) 
     name = _string(data.get("name", ""), "name")
     description = _string(data.get("description", ""), "description")
     seed = data.get("seed")
-    if seed is not None and not (isinstance(seed, int) and not isinstance(seed, bool)):
+    if seed is not None and not (is_integer(seed)):
         raise ValueError(f"seed must be an integer or null; got {seed!r}")
     world = _world_from_dict(data["world"])
     havs_data = data["havs"]
@@ -58,12 +59,12 @@ def scenario_from_dict(data: Any, resolve_preset: PresetResolver | None = None) 
     return Scenario(world=world, havs=havs, name=name, seed=seed, description=description)
 
 
-def save_scenario(scenario: Scenario, path: str | Path) -> None:
+def write_scenario(scenario: Scenario, path: str | Path) -> None:
     """Write `scenario` as a readable JSON file (one HAV field per line)."""
     Path(path).write_text(_format_json(scenario_to_dict(scenario)), encoding="utf-8")
 
 
-def load_scenario(path: str | Path, resolve_preset: PresetResolver | None = None) -> Scenario:
+def read_scenario(path: str | Path, resolve_preset: PresetResolver | None = None) -> Scenario:
     """Read and validate a scenario file. Every problem is a one-line ValueError that starts with the path.
 
     JSON's non-standard NaN / Infinity literals are refused (the message names the field); so are

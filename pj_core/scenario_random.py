@@ -1,4 +1,4 @@
-"""Random scenarios after paper 5.1 (SPEC 5).
+"""Random scenarios after paper 5.1.
 
 One `np.random.default_rng(seed)` drives everything, in this order: the N_H geometries
 (`random_hav_geometry`, HAV by HAV), then the start poses, then each goal set. The same seed therefore
@@ -12,6 +12,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from pj_core.checks import is_integer_like
 from pj_core.scenario import HAVTask, Scenario
 from pj_core.vehicle import MAX_TRAILERS, HAVGeometry
 from pj_core.world import MAX_COORDINATE, World
@@ -97,7 +98,7 @@ def random_scenario(
     max_tries: int = 10_000,
     max_restarts: int = 20,
 ) -> Scenario:
-    """A random scenario after paper 5.1 / SPEC 5, the same for the same arguments, bit for bit.
+    """A random scenario after paper 5.1, the same for the same arguments, bit for bit.
 
     n_havs   N_H ≥ 1 HAVs from `random_hav_geometry`
     density  ρ in (0, 1): sets the square's edge d_torus = torus_size(radii, ρ) [m]
@@ -113,14 +114,14 @@ def random_scenario(
     a RuntimeError) names the density and the square that could not hold the fleet.
     Starts, then each goal set, are placed independently of one another.
     """
-    if not (isinstance(n_havs, int | np.integer) and not isinstance(n_havs, bool) and n_havs >= 1):
+    if not (is_integer_like(n_havs) and n_havs >= 1):
         raise ValueError(f"n_havs must be an integer ≥ 1; got {n_havs!r}")
     _check_density(density)
     if world not in ("plane", "torus"):
         raise ValueError(f"world must be 'plane' or 'torus'; got {world!r}")
-    if not (isinstance(n_goals, int | np.integer) and not isinstance(n_goals, bool) and n_goals >= 1):
+    if not (is_integer_like(n_goals) and n_goals >= 1):
         raise ValueError(f"n_goals must be an integer ≥ 1; got {n_goals!r}")
-    if not (isinstance(seed, int | np.integer) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED):
+    if not (is_integer_like(seed) and 0 <= seed <= MAX_SEED):
         raise ValueError(f"seed must be an integer in [0, 2**63 − 1]; got {seed!r}")
 
     rng = np.random.default_rng(seed)

@@ -1,4 +1,4 @@
-"""The kinematic twin: a scenario driven by Prevent-Jack with the paper's kinematics (SPEC 5).
+"""The kinematic twin: a scenario driven by Prevent-Jack with the paper's kinematics.
 
 At each 20 Hz step every HAV that has not arrived observes the fleet, the controller decides, and the
 fleet moves by one exact step of eq. 1-2 (`pj_core.kinematics.step`): speed and steering act at once,
@@ -8,7 +8,7 @@ the physics scene uses.
 
 from __future__ import annotations
 
-from pj_core import acceleration, kinematics
+from pj_core import kernel_seam, kinematics
 from pj_core.params import ControllerParams
 from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
@@ -29,7 +29,7 @@ class Twin:
         self.run_params = run or RunParams()
         self.controller = build_controller(controller, context_of([h.geometry for h in scenario.havs],
                                                                   scenario.world, self.params))
-        self.kernels = acceleration.kernels()
+        self.kernels = kernel_seam.kernels()
         """The compiled kernels that step eq. 1-2 (the same arithmetic, in place), None = numpy (PJ_KERNELS)."""
 
     def run(self, on_step=None, record_trace: bool = True, context_hav: int | None = None) -> RunResult:

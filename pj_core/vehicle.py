@@ -118,11 +118,6 @@ def axle_positions(rear_axle, headings, lengths):
     return np.concatenate([front[..., None, :], rear_axle[..., None, :], behind], axis=-2)
 
 
-def footprints_overlap(distance, radius_i, radius_h):
-    """Potential collision ‖p_i − p_h‖ ≤ d_i + d_h, eq. 5 (distance between rear axles [m])."""
-    return np.asarray(distance) <= np.asarray(radius_i) + np.asarray(radius_h)
-
-
 def _orientation(a, b, c):
     """Sign of the cross product (b − a) × (c − a), broadcasting over leading axes of (..., 2) points."""
     cross = (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1]) - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])

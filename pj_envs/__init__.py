@@ -22,7 +22,6 @@ gymnasium.register(id="pj/BaggageTrain-v0", entry_point="pj_envs.train:BaggageTr
 _EXPORTS = {
     "BaggageTrainEnv": "pj_envs.train",
     "BaggageFleetEnv": "pj_envs.fleet",
-    "random_fleet": "pj_envs.scenarios",
 }
 """Exported name -> "module" or "module:attribute" of this package."""
 

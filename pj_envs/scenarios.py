@@ -1,22 +1,20 @@
 """The environments' random scenarios: baggage trains of vehicle presets on a plane (every simulator can run them).
 
-Starts and goals are drawn as the paper's random scenarios are (`pj_core.scenario_random.place_fleet`: uniform
-in the square of edge d_torus for density ρ, headings uniform, footprints apart), in a plane world, each HAV the
-kinematic model of its physical preset so that the physics scene can build it.
+`FleetDraw` draws one at every reset with the testbed's one random-fleet generator
+(`pj_mujoco.harness.fleets.random_fleet`: the paper's placement, each HAV the kinematic model of its physical
+preset so that the physics scene can build it).
 """
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from pj_core.checks import require
 from pj_core.scenario import Scenario
-from pj_core.scenario_random import place_fleet
-from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET, preset, to_hav_geometry
+from pj_mujoco.harness.fleets import random_fleet
+from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET, preset
 
 
 @dataclass(frozen=True)
@@ -44,12 +42,3 @@ class FleetDraw:
 
     def __call__(self, rng: np.random.Generator) -> Scenario:
         return random_fleet(self.presets, self.density, rng, self.n_goals)
-
-
-def random_fleet(presets: Sequence[str], density: float, rng: np.random.Generator, n_goals: int = 1) -> Scenario:
-    """A random plane scenario of the given vehicle presets at density ρ (drawn from `rng`)."""
-    geometries = [to_hav_geometry(preset(name)) for name in presets]
-    scenario = place_fleet(geometries, density, "plane", rng, n_goals, name=f"random-fleet-n{len(presets)}")
-    havs = tuple(dataclasses.replace(hav, preset=name, name=f"{name}-{i}")
-                 for i, (hav, name) in enumerate(zip(scenario.havs, presets, strict=True)))
-    return dataclasses.replace(scenario, havs=havs)

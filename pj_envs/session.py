@@ -21,18 +21,14 @@ import numpy as np
 
 import pj_kernels
 from pj_core.controller import Observation
+from pj_core.events import EventKind
 from pj_core.params import ControllerParams, load_preset
 from pj_core.protocol import Command, command_decision
 from pj_core.run import RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
+from pj_mujoco.harness import simulators as registry
 from pj_mujoco.model.vehicle_spec import preset
 from pj_mujoco.params import PhysicsParams
-
-SIMULATORS = ("twin", "actuated", "physics")
-"""The simulators an environment can step: the ideal twin, the actuated twin, MuJoCo."""
-
-SAFETY_EVENTS = ("jackknife", "collision", "chain_collision")
-"""The judge's safety events (onsets): jackknife, footprint overlap, polygonal-chain overlap."""
 
 DEFAULT_PARAMS = "baggage-tractor"
 """The controller preset whose dt, judge (jackknife limit) and path-follower gains the environments use."""
@@ -51,21 +47,10 @@ class EnvironmentAgent:
 
 def make_simulator(simulator: str, scenario: Scenario, params: ControllerParams, run: RunParams,
                    physics: PhysicsParams):
-    """The named simulator for `scenario`, driven by an `EnvironmentAgent`; ValueError naming a wrong name."""
+    """The named simulator (`pj_mujoco.harness.simulators`) for `scenario`, driven by an `EnvironmentAgent`;
+    ValueError naming the known ones for a wrong name."""
     pj_kernels.install()  # the compiled twin step and judge, as the `pj` command runs them
-    if simulator == "twin":
-        from pj_core.twin import Twin
-
-        return Twin(scenario, params, run, controller=EnvironmentAgent())
-    if simulator == "actuated":
-        from pj_mujoco.harness.actuated import actuated_twin
-
-        return actuated_twin(scenario, params, run, physics, controller=EnvironmentAgent())
-    if simulator == "physics":
-        from pj_mujoco.sim.scene import PhysicsScene
-
-        return PhysicsScene(scenario, params, run, physics, controller=EnvironmentAgent())
-    raise ValueError(f"simulator must be one of {list(SIMULATORS)}; got {simulator!r}")
+    return registry.build(simulator, scenario, params, run, physics, controller=EnvironmentAgent())
 
 
 def command_limits(scenario: Scenario, params: ControllerParams) -> tuple[float, float]:
@@ -91,7 +76,7 @@ class HAVStep:
     progress_m     [m]   distance to its goal before the step minus after (the goal it had before the step)
     distance_m     [m]   distance to its current goal after the step
     arrivals       [-]   goals it reached in the step (0 or 1)
-    safety_events  -     the judge's safety events it took part in, by kind (`SAFETY_EVENTS`)
+    safety_events  -     the judge's safety events it took part in, by kind (`pj_core.events.SAFETY_EVENTS`)
     reached        [-]   goals reached so far;  n_goals  [-]  goals in the scenario
     outcome        -     the run's outcome once it is over ("success", "deadlock", "livelock"), else None
     """
@@ -186,11 +171,11 @@ class Session:
         progress, distance, reached = progress.tolist(), distance.tolist(), self.monitor.reached.tolist()
         steps = []
         for i in range(len(progress)):
-            mine = [e for e in new if i in (e["hav"], e.get("other"))] if new else []
+            mine = [event for event in new if event.involves(i)] if new else []
             steps.append(HAVStep(
                 progress_m=progress[i], distance_m=distance[i],
-                arrivals=sum(e["event"].startswith("arrived at goal") for e in mine),
-                safety_events=tuple(e["event"] for e in mine if e["event"] in SAFETY_EVENTS),
+                arrivals=sum(event.kind is EventKind.ARRIVAL for event in mine),
+                safety_events=tuple(event.kind.value for event in mine if event.kind.is_safety),
                 reached=reached[i], n_goals=n_goals, outcome=outcome))
         return steps
 

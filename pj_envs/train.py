@@ -42,6 +42,7 @@ from pj_envs.render import EpisodeView
 from pj_envs.scenarios import FleetDraw
 from pj_envs.session import Reward, RewardParams, Session, command_limits, default_params, make_simulator
 from pj_envs.spaces import action_space, checked_action, observation_space, observations
+from pj_mujoco.harness import simulators as registry
 from pj_mujoco.params import PhysicsParams
 
 ScenarioSource = Scenario | Callable[[np.random.Generator], Scenario]
@@ -52,11 +53,7 @@ class Episodes:
 
     def __init__(self, simulator: str, scenario: ScenarioSource | None, params: ControllerParams | None,
                  run: RunParams | None, physics: PhysicsParams | None, default: FleetDraw):
-        from pj_envs.session import SIMULATORS
-
-        if simulator not in SIMULATORS:
-            raise ValueError(f"simulator must be one of {list(SIMULATORS)}; got {simulator!r}")
-        self.simulator_name = simulator
+        self.simulator_name = registry.simulator(simulator).name  # ValueError naming the known ones
         self.source = default if scenario is None else scenario
         if not (isinstance(self.source, Scenario) or callable(self.source)):
             raise ValueError(f"scenario must be a Scenario or a function of a numpy Generator; got {scenario!r}")

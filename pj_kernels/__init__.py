@@ -1,6 +1,6 @@
 """Compiled kernels (numba) for pj_core's hot paths: the same arithmetic as the numpy reference, bit for bit.
 
-pj_core stays numpy / scipy only; this package plugs into its seam (`pj_core.acceleration`):
+pj_core stays numpy / scipy only; this package plugs into its seam (`pj_core.kernel_seam`):
 
     import pj_kernels
     pj_kernels.install()      # the `pj` command, the studies' workers and the harness do this themselves

@@ -1,4 +1,4 @@
-"""PreventJack.decide on the compiled kernels (`pj_kernels.kernels`), for the paper's controller (issue 11).
+"""PreventJack.decide on the compiled kernels (`pj_kernels.kernels`), for the paper's controller.
 
 `CompiledDecide` holds the fleet's path-follower state as arrays (every HAV's path samples in one
 buffer, its segments, its last nearest sample) and runs a control step as four kernel calls and two
@@ -22,6 +22,7 @@ import functools
 
 import numpy as np
 
+from pj_core.params import field_value
 from pj_kernels import kernels
 
 
@@ -44,25 +45,13 @@ class CompiledDecide:
         self.controller = controller
         params, grid = controller.params, controller.grid
         n = len(controller.geometries)
-        k = kernels
-        config = np.zeros(k.CONFIG_SIZE)
-        config[[k.DT, k.LIMIT, k.COLLISION_LOOKAHEAD, k.BAND, k.EXPONENT, k.EVADE_LOOKAHEAD]] = (
-            params.dt, params.jackknife.limit, params.collision.lookahead, params.evade.band, params.evade.exponent,
-            params.evade.lookahead)
-        config[[k.SIGMA_PHI, k.SIGMA_V, k.V_MAX, k.PERIOD, k.INCREMENT]] = (
-            params.goal.sigma_phi, params.goal.sigma_v, params.grid.v_max, params.progress.period,
-            params.progress.increment)
-        config[[k.W_GOAL, k.W_STRAIGHTEN, k.W_EVADE, k.W_PROGRESS, k.THRESHOLD]] = (
-            params.goal.weight, params.straighten.weight, params.evade.weight, params.progress.weight,
-            params.danger_threshold)
         world = controller.world
-        config[[k.TORUS, k.SIZE, k.CELL, k.PHI_MAX, k.REPLAN, k.STANLEY, k.VARIANT, k.NORMALIZE]] = (
-            world.is_torus, world.size if world.is_torus else 1.0,
-            2 * params.grid.phi_max / (params.grid.n_phi_int - 1), params.grid.phi_max,
-            params.goal.replan_deviation, params.goal.cross_track_gain / params.grid.v_max, cabs_variant(),
-            params.straighten.normalize)
-        self.config = config
-        """The kernels' scalar parameters (positions named in pj_kernels.kernels)."""
+        derived = {"torus": world.is_torus, "size": world.size if world.is_torus else 1.0,
+                   "cell": 2 * params.grid.phi_max / (params.grid.n_phi_int - 1),
+                   "stanley": params.goal.cross_track_gain / params.grid.v_max, "variant": cabs_variant()}
+        self.config = np.array([float(field_value(params, path)) for path in kernels.CONFIG_PARAMETERS]
+                               + [float(derived[name]) for name in kernels.CONFIG_DERIVED])
+        """The kernels' scalar parameters, laid out as `kernels.CONFIG`."""
         self.paths = np.zeros((n, kernels.PATH_WIDTH))
         self.state = np.zeros((n, 4), dtype=np.int64)
         self.nearest = np.zeros((n, 2))

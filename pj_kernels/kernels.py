@@ -23,7 +23,7 @@ and the upsampling matmul (BLAS). One more is mimicked: numpy's SIMD |z| of a co
 follower's nearest-sample search), `larger · sqrt(fma(ratio, ratio, 1))`; `cabs_variant()` finds which
 form this numpy uses on this machine. Sums over the fleet use numpy's pairwise summation (`_pairwise`).
 
-Which path runs is pj_core's choice (`pj_core.acceleration`, PJ_KERNELS: auto, compiled, numpy); this module only
+Which path runs is pj_core's choice (`pj_core.kernel_seam`, PJ_KERNELS: auto, compiled, numpy); this module only
 supplies the kernels (`pj_kernels.plugin`). The compiled control step covers the paper's controller
 (`ControllerParams.physical` None) without context maps (`decide(with_maps=False)`); everything else runs the
 numpy code.
@@ -322,11 +322,27 @@ def _pose_at(s, path):
     return x0 + u * math.cos(heading0), y0 + u * math.sin(heading0), heading0
 
 
-# Scalar parameters of the controller kernels, one float array (`CompiledDecide.config`), by position:
-DT, LIMIT, COLLISION_LOOKAHEAD, BAND, EXPONENT, EVADE_LOOKAHEAD = range(6)
-SIGMA_PHI, SIGMA_V, V_MAX, PERIOD, INCREMENT = range(6, 11)
-W_GOAL, W_STRAIGHTEN, W_EVADE, W_PROGRESS, THRESHOLD, TORUS, SIZE, CELL, PHI_MAX, REPLAN, STANLEY = range(11, 22)
-VARIANT, NORMALIZE, CONFIG_SIZE = 22, 23, 24
+CONFIG_PARAMETERS = ("dt", "jackknife.limit", "collision.lookahead", "evade.band", "evade.exponent", "evade.lookahead",
+                     "goal.sigma_phi", "goal.sigma_v", "grid.v_max", "progress.period", "progress.increment",
+                     "goal.weight", "straighten.weight", "evade.weight", "progress.weight", "danger_threshold",
+                     "grid.phi_max", "goal.replan_deviation", "straighten.normalize")
+"""The controller kernels' scalar parameters, by their `ControllerParams` field path: `CompiledDecide` fills the
+config array from the dataclasses (`pj_core.params.field_value`), and a kernel reads a parameter at its position
+below. A behavior's new parameter is one more path here."""
+
+CONFIG_DERIVED = ("torus", "size", "cell", "stanley", "variant")
+"""Values derived from the parameters and the world, after them: the world is a torus (1.0) and its edge [m], one
+upsampled steering cell 2 φ^max / (n_φ^int − 1) [rad], the Stanley gain k_e / v^max [1/s], `cabs_variant()`."""
+
+CONFIG = CONFIG_PARAMETERS + CONFIG_DERIVED
+"""The config array's layout (`CompiledDecide.config`)."""
+
+DT, LIMIT, COLLISION_LOOKAHEAD, BAND, EXPONENT, EVADE_LOOKAHEAD = (CONFIG.index(name) for name in CONFIG[:6])
+SIGMA_PHI, SIGMA_V, V_MAX, PERIOD, INCREMENT = (CONFIG.index(name) for name in CONFIG[6:11])
+W_GOAL, W_STRAIGHTEN, W_EVADE, W_PROGRESS, THRESHOLD = (CONFIG.index(name) for name in CONFIG[11:16])
+PHI_MAX, REPLAN, NORMALIZE = (CONFIG.index(name) for name in CONFIG[16:19])
+TORUS, SIZE, CELL, STANLEY, VARIANT = (CONFIG.index(name) for name in CONFIG_DERIVED)
+CONFIG_SIZE = len(CONFIG)
 # Rows of the per-step (H,) outputs: floats (5, H) and flags (7, H).
 SPEED, STEERING, TARGET, CROSS_TRACK, HEADING_ERROR = range(5)
 REPLANNED, FAILED, EVADING, MOVING_BLOCKED, NEW_GOAL, REPLAN_NEEDED, NEAR = range(7)

@@ -1,4 +1,4 @@
-"""What `pj_kernels` installs into pj_core's seam (`pj_core.acceleration`): the compiled kernels by the names the
+"""What `pj_kernels` installs into pj_core's seam (`pj_core.kernel_seam`): the compiled kernels by the names the
 seam documents.
 
 `install()` puts this module into the seam when numba is installed (and is a no-op otherwise, leaving the numpy
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sys
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_kernels import compiled
 from pj_kernels.kernels import (
     commands_within,
@@ -33,8 +33,8 @@ def compiled_decide(controller) -> compiled.CompiledDecide | None:
 
 
 def install() -> bool:
-    """Install the compiled kernels into pj_core (`pj_core.acceleration`); False (numpy only) without numba."""
+    """Install the compiled kernels into pj_core (`pj_core.kernel_seam`); False (numpy only) without numba."""
     if numba is None:
         return False
-    acceleration.install(sys.modules[__name__])
+    kernel_seam.install(sys.modules[__name__])
     return True

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pj_core.checks import require, require_positive
+from pj_core.checks import is_integer, require, require_positive
 from pj_core.run import RunParams
 
 MAX_TIMESTEP = 0.1
@@ -47,7 +47,7 @@ class PhysicsParams:
             require(value is None or value > 0, "PhysicsParams", name, value, "> 0 (inf = no limit) or None")
         require(isinstance(self.split_vehicles, bool), "PhysicsParams", "split_vehicles", self.split_vehicles,
                 "True or False")
-        require(isinstance(self.threads, int) and not isinstance(self.threads, bool) and self.threads >= 1,
+        require(is_integer(self.threads) and self.threads >= 1,
                 "PhysicsParams", "threads", self.threads, "an integer >= 1")
         require(self.threads == 1 or self.split_vehicles, "PhysicsParams", "threads", self.threads,
                 "1 unless split_vehicles is True (the fleet model steps on one thread)")

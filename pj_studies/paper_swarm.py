@@ -30,6 +30,7 @@ import pandas as pd
 from scipy.stats import norm, page_trend_test
 
 from pj_studies.stats import clustered_share_interval, wilson_interval
+from pj_studies.tables import SAFETY_STEMS
 
 SIGNIFICANCE = 0.05
 """One-sided level of the trend tests."""
@@ -312,7 +313,7 @@ def _slow_hardest_cell(havs: pd.DataFrame) -> Claim:
 
 def _safety(cells: pd.DataFrame) -> Claim:
     paper = "No jackknifing events or collisions were observed in the simulations"
-    counts = {event: int(cells[f"{event}_run_count"].sum()) for event in ("jackknife", "collision", "chain_collision")}
+    counts = {event: int(cells[f"{event}_run_count"].sum()) for event in SAFETY_STEMS}
     runs = int(cells["runs"].sum())
     measured = (f"runs with a jackknife {counts['jackknife']}, footprint overlap {counts['collision']}, chain "
                 f"collision {counts['chain_collision']} of {runs:,}")

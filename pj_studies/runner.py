@@ -33,6 +33,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
+from pj_core.checks import is_integer
 from pj_core.params import load_preset, save_preset
 from pj_studies.executors import Backend
 from pj_studies.runs import RunTask, error_row, execute_task
@@ -52,10 +53,6 @@ class RunnerResult:
     outcomes: Counter = field(default_factory=Counter)
     pool_restarts: int = 0
     wall_s: float = 0.0
-
-    @property
-    def runs_per_hour(self) -> float:
-        return 3600.0 * self.ran / self.wall_s if self.wall_s > 0 else float("nan")
 
 
 def run_tasks(tasks: Sequence[RunTask], store: StudyStore, backend: Backend, *,
@@ -195,7 +192,7 @@ def run_study(design, out, *, workers: int | None = None, scheduler: str | None 
     its tuned preset to (none: not saved; nothing is written outside `out` unless named here).
     wait: if another process holds the folder's lock, wait for it (else `StudyLocked`, a ValueError).
     """
-    if workers is not None and not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1):
+    if workers is not None and not (is_integer(workers) and workers >= 1):
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")  # before the folder is made
     if execute is None:
         execute = getattr(design, "execute", execute_task)

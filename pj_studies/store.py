@@ -196,9 +196,6 @@ class StudyStore:
             return {run_id for run_id, _ in good}
         return {run_id for run_id, table in good if table.column("outcome")[0].as_py() != "error"}
 
-    def error_ids(self, study: str) -> set[str]:
-        return {run_id for run_id, table in self._scan(study) if table.column("outcome")[0].as_py() == "error"}
-
     def verify(self, study: str, log: Callable[[str], None] = print) -> list[BadPart]:
         """Check every part; move each bad one to DIR/quarantine/ (one line each to `log` and to
         quarantine/log.txt, saying why) so that its run is redone. Returns the parts moved."""

@@ -4,7 +4,7 @@
                 20,000-step cap: 15,000 runs
     avoid-jack  paper 5.4: N_H ∈ {1, 2}, 2,500 scenarios each, 10,000-step cap. The paper does not give
                 the density; ρ = 12 % (that of its parameter study) is our default
-    params      paper 5.2 / SPEC 4: one parameter at a time from the baseline, the same 100 scenarios of
+    params      paper 5.2: one parameter at a time from the baseline, the same 100 scenarios of
                 5 HAVs at ρ = 12 % for every value, 10,000-step cap; per parameter the value with the fewest
                 failures (ties: fewer deadlocks, then the baseline value) goes into the tuned set, which is
                 then run once more on the same scenarios ("tuned") and saved as a preset
@@ -30,6 +30,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from pj_core.checks import is_integer
 from pj_studies.runs import RunTask, grid_cell
 from pj_studies.stats import paired_outcomes
 
@@ -83,7 +84,7 @@ def check_densities(densities: Iterable[float], option: str = "--densities") -> 
 
 
 def _check_positive_int(value: int, option: str, high: int | None = None) -> int:
-    if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1 and (high is None or value <= high)):
+    if not (is_integer(value) and value >= 1 and (high is None or value <= high)):
         allowed = ">= 1" if high is None else f"in [1, {high}]"
         raise ValueError(f"{option} must be an integer {allowed}; got {value!r}")
     return value
@@ -100,7 +101,7 @@ def _check_runs(cells: int, runs: int, seed_base: int, max_steps: int) -> None:
 
     _check_positive_int(runs, "--runs", MAX_STUDY_RUNS // max(1, cells))
     _check_positive_int(max_steps, "--max-steps", MAX_STEPS)
-    if not (isinstance(seed_base, int) and not isinstance(seed_base, bool) and 0 <= seed_base <= MAX_SEED - runs + 1):
+    if not (is_integer(seed_base) and 0 <= seed_base <= MAX_SEED - runs + 1):
         raise ValueError(f"--seed-base must be an integer in [0, 2**63 − runs] (seeds up to seed_base + runs − 1 "
                          f"must fit an int64); got {seed_base!r}")
 

@@ -8,9 +8,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from pj_core.events import SAFETY_EVENTS
 from pj_studies.loading import StudyData
 from pj_studies.stats import clustered_share_interval, wilson_interval
 from pj_studies.studies import PAPER_AVOID_JACK, pick_optima
+
+SAFETY_STEMS = tuple(kind.summary_key.removesuffix("_events") for kind in SAFETY_EVENTS)
+"""The safety events' column stems in the study tables, from the run summary's count names: jackknife, collision
+(footprint onsets), chain_collision ({stem}_runs, {stem}_run_count)."""
 
 OUTCOMES = ("success", "deadlock", "livelock")
 
@@ -75,8 +80,8 @@ def cell_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
                                           if n else math.nan)
         record["path_deviation"] = float(finished["mean_path_deviation"].mean()) if n else math.nan
         record["avg_speed"] = float(finished["mean_avg_speed"].mean()) if n else math.nan
-        for event in ("jackknife", "collision", "chain_collision"):
-            count = int((finished[f"{event}_events"] > 0).sum())
+        for kind, event in zip(SAFETY_EVENTS, SAFETY_STEMS, strict=True):
+            count = int((finished[kind.summary_key] > 0).sum())
             record[f"{event}_runs"] = count / n if n else math.nan
             record[f"{event}_run_count"] = count
         record["mean_steps"] = float(finished["steps"].mean()) if n else math.nan

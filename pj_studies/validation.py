@@ -1,4 +1,4 @@
-"""The validation study: where the kinematic twin can be trusted, over many random physics runs (issue 14).
+"""The validation study: where the kinematic twin can be trusted, over many random physics runs.
 
 Closed-loop runs are chaotic (a 1e-12 m change of one start pose moves a physics trace by metres after ~600
 steps), so whether the paper's kinematic results carry over to real vehicles is judged statistically: many
@@ -44,6 +44,8 @@ from typing import Any
 import pyarrow as pa
 
 import pj_kernels
+from pj_core.events import SAFETY_EVENTS, Outcome
+from pj_mujoco.harness import simulators as registry
 from pj_mujoco.model.vehicle_spec import WHEEL_SHAPES
 from pj_studies.runs import error_row, format_density, make_run_id
 from pj_studies.store import OUTCOMES
@@ -52,9 +54,9 @@ from pj_studies.studies import _check_runs, check_densities, check_sizes, format
 STUDIES = ("validate", "validity")
 """The study names this module designs."""
 
-SIMULATORS = ("twin", "actuated", "physics")
-PAIRS = ("twin_physics", "actuated_physics", "twin_actuated")
-"""The compared pairs (A_B: B measured against A), as in `pj_mujoco.harness.compare.PAIRS`."""
+SIMULATORS = registry.NAMES
+PAIRS = registry.PAIR_NAMES
+"""The compared pairs (A_B: B measured against A), `pj_mujoco.harness.simulators.PAIRS`."""
 
 MEASURES = ("mean_error_before_split", "max_error_before_split", "frechet_before_split", "frechet", "hausdorff",
             "arrival_delay")
@@ -64,10 +66,10 @@ the delay]."""
 HAV_MEASURES = ("frechet", "hausdorff", "max_error_before_split")
 """The per-pair measures also kept per HAV (the distributions of the report)."""
 
-EVENTS = ("jackknife", "footprint", "chain")
+EVENTS = tuple(kind.value for kind in SAFETY_EVENTS)
 """Safety events counted per simulator: jackknife, footprint overlap (eq. 5), polygonal-chain intersection (eq. 6)."""
 
-VALIDATION_OUTCOMES = (*OUTCOMES, "diverged")
+VALIDATION_OUTCOMES = (*OUTCOMES, Outcome.DIVERGED.value)
 """What a validation row's `outcome` (the physics run's) may be: the study outcomes and "diverged" (PhysicsDiverged)."""
 
 MAX_VALIDATION_HAVS = 10
@@ -170,9 +172,15 @@ beyond which the open-loop responses drift (docs/physics_model.md)."""
 
 
 def check_timestep(value: float) -> None:
-    for period, what in ((0.02, "the 20 ms sampling period"), (0.05, "the 50 ms control step")):
-        if abs(round(period / value) * value - period) > 1e-9:
-            raise ValueError(f"--values: timestep {value:g} s must divide {what}")
+    """A physics timestep that fits the default clocks (`pj_core.clocks.Clocks`); ValueError naming --values."""
+    from pj_core.clocks import Clocks
+    from pj_core.params import ControllerParams
+    from pj_mujoco.params import PhysicsParams
+
+    try:
+        Clocks(ControllerParams().dt, value, PhysicsParams().sample_rate)
+    except ValueError as error:
+        raise ValueError(f"--values: timestep {value:g} s: {error}") from None
 
 
 def check_validity_value(parameter: str, value: float) -> float:
@@ -307,7 +315,7 @@ def max_lateral_acceleration(trace: dict[str, Any], scenario) -> float | None:
 
 def comparison_row(task: ValidationTask, result, wall_time_s: float) -> dict[str, Any]:
     """The row of a finished validation run, from its `pj_mujoco.harness.compare.Comparison`."""
-    outcomes = {name: ("diverged" if name in result.errors else result.runs[name].outcome) for name in SIMULATORS}
+    outcomes = {name: result.outcome(name).value for name in SIMULATORS}
     row: dict[str, Any] = {**_identity(task), "outcome": outcomes["physics"], "error": None, "traceback": None,
                            "wall_time_s": float(wall_time_s), "physics_error": result.errors.get("physics"),
                            "hav_preset": [hav.preset for hav in result.scenario.havs]}
@@ -316,20 +324,21 @@ def comparison_row(task: ValidationTask, result, wall_time_s: float) -> dict[str
         summary = result.runs[name].summary
         row[f"outcome_{name}"] = outcomes[name]
         row[f"steps_{name}"] = int(summary["steps"])
-        for event, key in zip(EVENTS, ("jackknife_events", "collision_events", "chain_collision_events"), strict=True):
-            row[f"{name}_{event}_events"] = int(summary[key])
+        for kind in SAFETY_EVENTS:
+            row[f"{name}_{kind}_events"] = int(summary[kind.summary_key])
         row[f"{name}_wall_time_s"] = float(summary["wall_time_s"])
         row[f"{name}_reached"] = [int(h["reached"]) for h in summary["havs"]]
         row[f"{name}_max_lateral_acceleration"] = max_lateral_acceleration(result.runs[name].trace, result.scenario)
     per_pair = result.per_pair
     for pair in PAIRS:
-        group = per_pair[per_pair["pair"] == pair.replace("_", "-")]
+        group = per_pair[per_pair["pair"] == pair]
         for measure in MEASURES:
             column = measure + ("_s" if measure == "arrival_delay" else "_m")
             row[f"{pair}_{measure}_median"], row[f"{pair}_{measure}_max"] = _finite_median_max(group[column])
         split = [int(s) for s in group["split_step"] if s >= 0]
         row[f"{pair}_first_split_step"] = min(split) if split else -1
-        row[f"{pair}_outcome_agree"] = outcomes[pair.split("_")[0]] == outcomes[pair.split("_")[1]]
+        a, b = registry.PAIRS[PAIRS.index(pair)]
+        row[f"{pair}_outcome_agree"] = outcomes[a] == outcomes[b]
         row[f"{pair}_events_agree"] = bool(group["events_agree"].all())
         for measure in HAV_MEASURES:
             row[f"{pair}_{measure}_hav"] = [_none_if_nan(v) for v in group[f"{measure}_m"]]
@@ -349,7 +358,7 @@ class ValidationStudy:
     max_steps           step cap of every simulator (livelock beyond) [control steps]
     controller_presets  controller presets, each on the same fleets: baggage-tractor (the paper's baseline
                         with a one-wheelbase lookahead, what `pj compare` runs: the literal baseline puts a
-                        1.8 m tractor into a steering limit cycle) and physical (SPEC 7a)
+                        1.8 m tractor into a steering limit cycle) and physical (ours, opt-in)
     vehicle_presets     the vehicles a fleet is drawn from
     """
 

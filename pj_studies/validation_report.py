@@ -1,4 +1,4 @@
-"""`pj report` of a validation study (issue 14): does what the kinematic twin says happen in physics?
+"""`pj report` of a validation study: does what the kinematic twin says happen in physics?
 
 Over the finished runs whose task did not raise (outcome "error" counted apart), per controller preset:
 

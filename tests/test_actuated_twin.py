@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pj_app.scenarios import load
+from pj_app.scenarios import find as find_scenario
 from pj_core.actuated_twin import ActuatedTwin
 from pj_core.actuation import ActuatorModel
 from pj_core.params import ControllerParams, load_preset
@@ -24,7 +24,7 @@ twin is off by 9-37 m on the same decisions."""
 
 
 def test_with_instant_actuators_and_one_substep_the_actuated_twin_drives_the_ideal_twins_run():
-    scenario, params, run = load("crossing-two"), ControllerParams(), RunParams(max_steps=3000)
+    scenario, params, run = find_scenario("crossing-two"), ControllerParams(), RunParams(max_steps=3000)
     ideal = Twin(scenario, params, run).run()
     actuated = ActuatedTwin(scenario, params, run, actuators=ActuatorModel(), substep=params.dt,
                             sample_rate=1 / params.dt).run()
@@ -36,7 +36,7 @@ def test_with_instant_actuators_and_one_substep_the_actuated_twin_drives_the_ide
 
 
 def test_the_actuated_twin_starts_from_rest_and_ramps_no_faster_than_the_acceleration_limit():
-    scenario, params = load("three-havs"), load_preset("baggage-tractor")
+    scenario, params = find_scenario("three-havs"), load_preset("baggage-tractor")
     twin = actuated_twin(scenario, params, RunParams(max_steps=40))
     result = twin.run()
     a_max = np.array([model.acceleration for model in twin.actuators])
@@ -47,13 +47,14 @@ def test_the_actuated_twin_starts_from_rest_and_ramps_no_faster_than_the_acceler
 
 
 def test_the_actuated_twin_refuses_a_substep_that_does_not_divide_the_control_step():
-    with pytest.raises(ValueError, match="ActuatedTwin.substep"):
-        ActuatedTwin(load("three-havs"), actuators=ActuatorModel(), substep=0.03, sample_rate=50.0)
+    with pytest.raises(ValueError, match=r"^PhysicsParams.timestep must be a whole fraction of the control step"):
+        ActuatedTwin(find_scenario("three-havs"), actuators=ActuatorModel(), substep=0.03, sample_rate=50.0)
 
 
 @pytest.fixture(scope="module")
 def three_havs_replay():
-    return replay_errors(load("three-havs"), load_preset("baggage-tractor"), max_steps=1500, physics=PhysicsParams())
+    return replay_errors(find_scenario("three-havs"), load_preset("baggage-tractor"), max_steps=1500,
+                         physics=PhysicsParams())
 
 
 def test_replayed_on_the_physics_decisions_the_actuated_twin_stays_with_mujoco(three_havs_replay):

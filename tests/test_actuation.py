@@ -89,9 +89,9 @@ def test_the_ramp_needs_a_fleet_shaper_and_is_the_step_loop():
 
 @pytest.mark.parametrize("path", ["numpy", "compiled"])
 def test_the_ramp_broadcasts_scalar_references_and_refuses_bad_ones(path, monkeypatch):
-    from pj_core import acceleration
+    from pj_core import kernel_seam
 
-    monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, path)
     fleet = CommandShaper([ActuatorModel(top_speed=4.0, acceleration=1.0)] * 3, phi_max=0.8)
     speeds, _ = fleet.ramp(4.0, 0.0, 0.01, 4)
     np.testing.assert_allclose(speeds, np.repeat(0.01 * np.arange(1, 5)[:, None], 3, axis=1))

@@ -1,6 +1,6 @@
 """The layers of ARCHITECTURE.md, checked on the code: imports go one way, downwards, and nothing goes in circles.
 
-    pj_core     numpy / scipy only; no other pj package (compiled kernels plug in at its seam, pj_core.acceleration)
+    pj_core     numpy / scipy only; no other pj package (compiled kernels plug in at its seam, pj_core.kernel_seam)
     pj_kernels  pj_core, numpy and numba: the compiled kernels; never MuJoCo or a layer above
     pj_mujoco   pj_core and MuJoCo; never pj_studies or the application. Inside it, sub-packages in layers too:
                 params (no MuJoCo) <- model <- sim <- identify, harness (identify and harness side by side)

@@ -101,7 +101,7 @@ def test_normalized_straightening_stays_below_one_and_raw_matches_the_paper_sum(
     assert straightening_level(articulation, valid, StraightenParams())[0] < 1.0
     raw = straightening_level(np.zeros((1, 8)), valid, StraightenParams(normalize=False))[0]
     expected = sum(j ** -0.2 * (1 + math.tanh(0.5 - 2)) for j in range(1, 9))
-    assert raw == pytest.approx(expected)  # ≈ 0.59 on a straight 8-trailer HAV (SPEC 4)
+    assert raw == pytest.approx(expected)  # ≈ 0.59 on a straight 8-trailer HAV
     assert raw == pytest.approx(0.59, abs=0.01)
 
 

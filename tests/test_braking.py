@@ -1,4 +1,4 @@
-"""Service brakes: the brake controller, the stops identified from MuJoCo and their stored values (issue 9.4)."""
+"""Service brakes: the brake controller, the stops identified from MuJoCo and their stored values."""
 
 import dataclasses
 import math

@@ -94,7 +94,8 @@ def test_the_rest_overshoot_is_where_a_rolling_vehicle_stops_from_its_goal():
 
 
 def test_a_jackknife_event_has_no_other_hav_in_its_text():
-    from pj_mujoco.harness.compare import _event_text
+    from pj_core.events import Event, EventKind
+    from pj_mujoco.harness.compare import event_text
 
-    assert _event_text({"step": 7, "hav": 1, "event": "jackknife"}, 1) == "jackknife@7"
-    assert _event_text({"step": 9, "hav": 0, "other": 2, "event": "collision"}, 2) == "collision@9 (with 0)"
+    assert event_text(Event(7, 1, EventKind.JACKKNIFE), 1) == "jackknife@7"
+    assert event_text(Event(9, 0, EventKind.FOOTPRINT, other=2), 2) == "footprint@9 (with 0)"

@@ -15,7 +15,7 @@ from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 import pj_envs  # noqa: F401 -- registers pj/BaggageTrain-v0
-from pj_app.scenarios import load
+from pj_app.scenarios import find as find_scenario
 from pj_core.protocol import ControlContext
 from pj_core.reference import PathFollowing
 from pj_core.run import RunParams
@@ -78,7 +78,7 @@ def test_the_same_seed_gives_the_same_episode_and_another_seed_another_scenario(
 
 @pytest.mark.parametrize("simulator", SIMULATORS)
 def test_driving_a_train_with_the_reference_controller_ends_in_success_with_both_arrivals(simulator):
-    env = BaggageTrainEnv(simulator=simulator, scenario=load("one-tug"), run=RunParams(max_steps=3000))
+    env = BaggageTrainEnv(simulator=simulator, scenario=find_scenario("one-tug"), run=RunParams(max_steps=3000))
     env.reset(seed=0)
     scenario = env.episodes.scenario
     driver = PathFollowing(ControlContext(tuple(h.geometry for h in scenario.havs), scenario.world,
@@ -115,7 +115,7 @@ def test_a_collision_terminates_every_agent_of_the_fleet_with_the_safety_penalty
         if not env.agents:
             break
     assert all(terminations.values()) and not any(truncations.values())
-    assert all("collision" in info["safety_events"] for info in infos.values())
+    assert all("footprint" in info["safety_events"] for info in infos.values())
     assert all(reward < RewardParams().safety / 2 for reward in rewards.values())
     # the same scene without terminate_on_safety drives on through the overlap
     on = BaggageFleetEnv(scenario=head_on(), terminate_on_safety=False)

@@ -1,4 +1,4 @@
-"""The compiled kernels (pj_kernels, numba) against the numpy reference they replace (issue 11).
+"""The compiled kernels (pj_kernels, numba) against the numpy reference they replace.
 
 The numpy path is the reference: on pinned scenarios a compiled run must end the same way, take the same
 decisions (every field of every step's `Decision`, bit for bit) and drive the same positions (within
@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.controller import Decision, PreventJack
 from pj_core.divergence import discrete_frechet
 from pj_core.dubins import plan
@@ -61,7 +61,7 @@ PINNED = {
 
 def run_on(path: str, monkeypatch, make_scenario, preset, steps, context_hav=None):
     """One twin run on `path` (PJ_KERNELS), with every step's decision."""
-    monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, path)
     params = load_preset(preset) if preset else ControllerParams()
     twin = Twin(make_scenario(), params, RunParams(max_steps=steps))
     decisions: list[Decision] = []
@@ -122,7 +122,7 @@ def test_a_run_that_alternates_compiled_and_numpy_steps_is_the_numpy_run(monkeyp
     # The followers' search state goes from the compiled arrays to the PathFollower objects and back.
     make_scenario, _, steps = PINNED["torus, 8 HAVs"]
     reference = run_on("numpy", monkeypatch, make_scenario, None, steps)
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
     twin = Twin(make_scenario(), run=RunParams(max_steps=steps))
     decide, count = twin.controller.decide, []
 
@@ -138,47 +138,47 @@ def test_a_run_that_alternates_compiled_and_numpy_steps_is_the_numpy_run(monkeyp
 
 @needs_numba
 def test_the_physical_controller_runs_the_numpy_step(monkeypatch):
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
     controller = PreventJack([HAVGeometry((4.0, 5.0))], load_preset("physical"))
     assert controller.compiled is None
     assert PreventJack([HAVGeometry((4.0, 5.0))]).compiled is not None
 
 
 def test_pj_kernels_numpy_turns_every_kernel_off(monkeypatch):
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "numpy")
     twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
-    assert acceleration.kernels() is None and twin.controller.compiled is None and twin.kernels is None
+    assert kernel_seam.kernels() is None and twin.controller.compiled is None and twin.kernels is None
     assert twin.run().summary["steps"] == 20
 
 
 def test_pj_core_alone_runs_numpy_and_compiled_without_kernels_is_a_one_line_error(monkeypatch):
-    monkeypatch.setattr(acceleration, "_installed", None)  # as a script that never calls pj_kernels.install()
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "auto")
+    monkeypatch.setattr(kernel_seam, "_installed", None)  # as a script that never calls pj_kernels.install()
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "auto")
     twin = Twin(random_scenario(2, 0.12, seed=1), run=RunParams(max_steps=20))
     assert twin.controller.compiled is None and twin.kernels is None
     assert twin.run().summary["steps"] == 20
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
     with pytest.raises(ValueError, match=r"PJ_KERNELS=compiled, but no compiled kernels are installed: call "
                                          r"pj_kernels.install\(\) first"):
         Twin(random_scenario(1, 0.12, seed=1))
 
 
 def test_without_numba_install_leaves_the_numpy_path(monkeypatch):
-    monkeypatch.setattr(acceleration, "_installed", None)
+    monkeypatch.setattr(kernel_seam, "_installed", None)
     monkeypatch.setattr(plugin, "numba", None)
-    assert plugin.install() is False and acceleration.kernels() is None
+    assert plugin.install() is False and kernel_seam.kernels() is None
 
 
 @needs_numba
 def test_install_puts_the_plugin_into_pj_cores_seam(monkeypatch):
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "auto")  # `make test-numpy` runs the suite under PJ_KERNELS=numpy
-    monkeypatch.setattr(acceleration, "_installed", None)
-    assert plugin.install() is True and acceleration.kernels() is plugin
-    assert plugin.install() is True and acceleration.kernels() is plugin  # again: the same
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "auto")  # `make test-numpy` runs the suite under PJ_KERNELS=numpy
+    monkeypatch.setattr(kernel_seam, "_installed", None)
+    assert plugin.install() is True and kernel_seam.kernels() is plugin
+    assert plugin.install() is True and kernel_seam.kernels() is plugin  # again: the same
 
 
 def test_a_bad_pj_kernels_value_is_a_one_line_error(monkeypatch):
-    monkeypatch.setenv(acceleration.ENVIRONMENT, "fast")
+    monkeypatch.setenv(kernel_seam.ENVIRONMENT, "fast")
     with pytest.raises(ValueError, match=r"PJ_KERNELS must be one of \('auto', 'compiled', 'numpy'\); got 'fast'"):
         Twin(random_scenario(1, 0.12, seed=1))
 
@@ -197,9 +197,9 @@ def test_compiled_path_samples_are_the_numpy_samples(monkeypatch):
     for start, goal in (((0.0, 0.0, 0.0), (30.0, 5.0, 1.0)), ((1.0, 2.0, 3.0), (1.5, 2.5, -3.0)),
                         ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), ((5.0, -3.0, 0.2), (-40.0, 12.0, 2.5))):
         path = plan(start, goal, 7.3)
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "numpy")
         reference = path.sample(0.1)
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
         np.testing.assert_array_equal(path.sample(0.1), reference)
 
 
@@ -213,9 +213,9 @@ def test_the_compiled_planner_gives_the_numpy_planners_paths(monkeypatch):
         far = (*rng.uniform(-200, 200, 2), rng.uniform(-7, 7))
         goal = start if trial % 40 == 0 else near if trial % 3 == 0 else far
         radius = rng.uniform(2, 40)
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "numpy")
         reference = plan(start, goal, radius)
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
         assert plan(start, goal, radius) == reference
     for _ in range(2000):
         x, y = rng.standard_normal(2) * 10.0 ** rng.uniform(-8, 8, 2)
@@ -232,9 +232,9 @@ def test_the_compiled_frechet_distance_is_the_numpy_one(monkeypatch):
     same = np.cumsum(rng.normal(size=(100, 2)), axis=0)
     cases += [(same, same.copy()), (same, same + 1e6), (np.column_stack([same, same[:, :1]]), same)]
     for a, b in cases:
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "numpy")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "numpy")
         reference = discrete_frechet(a, b)
-        monkeypatch.setenv(acceleration.ENVIRONMENT, "compiled")
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, "compiled")
         assert discrete_frechet(a, b) == reference
     a, b = cases[3]
     b = b.copy()
@@ -253,7 +253,7 @@ def test_the_actuated_twin_on_the_compiled_step_is_its_numpy_run(monkeypatch, pr
     params = load_preset(preset)
     runs = {}
     for path in ("numpy", "compiled"):
-        monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+        monkeypatch.setenv(kernel_seam.ENVIRONMENT, path)
         twin = ActuatedTwin(scenario, params, RunParams(max_steps=300), actuators=ActuatorModel(), substep=0.01,
                             sample_rate=50.0)
         assert (twin.kernels is None) == (path == "numpy")
@@ -283,7 +283,7 @@ def test_the_compiled_articulation_prediction_is_the_numpy_one(monkeypatch):
                   np.full(k, math.radians(75)))
         results = {}
         for path in ("numpy", "compiled"):
-            monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+            monkeypatch.setenv(kernel_seam.ENVIRONMENT, path)
             results[path] = predicted_jackknife_danger(headings, lengths, valid, speed, steering, current, limits, 9)
         np.testing.assert_array_equal(results["compiled"], results["numpy"])
         dangers.extend(results["numpy"].ravel().tolist())
@@ -309,7 +309,7 @@ def test_the_compiled_command_ramp_is_the_shapers_step_loop(monkeypatch):
         unlimited_seen += sum(not math.isfinite(lim.steering_acceleration) for lim in limits)
         shapers = {}
         for path in ("numpy", "compiled"):
-            monkeypatch.setenv(acceleration.ENVIRONMENT, path)
+            monkeypatch.setenv(kernel_seam.ENVIRONMENT, path)
             shaper = CommandShaper(limits, phi_max=rng.uniform(0.5, 0.8, n) if n % 2 else 0.7)
             rows = []
             references = np.random.default_rng(n)

@@ -33,7 +33,7 @@ def test_one_control_step_matches_a_fine_step_reference(steering):
     headings = np.array([0.3, 1.3, 0.8, -0.2, 0.5])  # δ up to 1 rad, 2 m trailers
     position, after = kinematics.step([1.0, 2.0], headings, lengths, 4.0, steering, 0.05)
     ref_position, ref_after = reference_step([1.0, 2.0], headings, lengths, 4.0, steering, 0.05)
-    # SPEC 3: plain Euler is off by ~2e-3 rad here; we require three orders of magnitude better.
+    # Plain Euler is off by ~2e-3 rad here; we require three orders of magnitude better.
     assert np.abs(after - ref_after).max() < 1e-6
     assert np.abs(position - ref_position).max() < 1e-9
 

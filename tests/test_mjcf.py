@@ -1,4 +1,4 @@
-"""The MJCF generator, the vehicle specs and the `pj mjcf` / `pj view` commands (issue 3)."""
+"""The MJCF generator, the vehicle specs and the `pj mjcf` / `pj view` commands."""
 
 from __future__ import annotations
 

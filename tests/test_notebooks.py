@@ -77,7 +77,7 @@ def test_the_comparison_notebook_runs_on_a_short_comparison(tmp_path, kernel, mo
     from pj_mujoco.harness import compare
 
     folder = tmp_path / "three-havs"
-    comparison = compare.compare(scenarios.load("three-havs"), load_preset("baggage-tractor"),
+    comparison = compare.compare(scenarios.find("three-havs"), load_preset("baggage-tractor"),
                                  RunParams(max_steps=150), context_hav=None)
     write_comparison(comparison, folder, recording=False)
     monkeypatch.setenv("PJ_COMPARISON_DIR", str(folder))

@@ -1,4 +1,4 @@
-"""Independent simulations side by side in processes (issue 11): the same results as one after the other, bit
+"""Independent simulations side by side in processes: the same results as one after the other, bit
 for bit, and one BLAS thread per pool worker."""
 
 import numpy as np
@@ -46,7 +46,7 @@ def same_row(a: dict, b: dict) -> bool:
 
 
 def test_a_comparison_in_processes_is_the_serial_one_bit_for_bit(pool):
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     serial = compare.compare(scenario, PARAMS, RUN, context_hav=None)
     parallel = compare.compare(scenario, PARAMS, RUN, context_hav=None, executor=pool)
     assert set(parallel.runs) == {"twin", "actuated", "physics"}
@@ -54,7 +54,7 @@ def test_a_comparison_in_processes_is_the_serial_one_bit_for_bit(pool):
 
 
 def test_a_sweep_in_processes_is_the_serial_one_bit_for_bit(pool):
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     settings = [PhysicsParams(acceleration=1.0), PhysicsParams(acceleration=4.0)]
     serial = list(compare.compare_settings(scenario, PARAMS, RUN, settings, context_hav=None,
                                            simulators=("twin", "physics")))
@@ -70,7 +70,7 @@ def test_a_sweep_in_processes_is_the_serial_one_bit_for_bit(pool):
 
 def test_progress_callbacks_are_refused_with_an_executor(pool):
     with pytest.raises(ValueError, match="executor=None"):
-        compare.compare(scenarios.load("three-havs"), PARAMS, RUN, on_step=lambda *a: None, executor=pool)
+        compare.compare(scenarios.find("three-havs"), PARAMS, RUN, on_step=lambda *a: None, executor=pool)
 
 
 def test_a_pool_worker_runs_blas_on_one_thread(pool):

@@ -1,4 +1,4 @@
-"""The physical controller (ours, SPEC 7a, `ControllerParams.physical`) on hand-made situations, and the
+"""The physical controller (ours, opt-in: `ControllerParams.physical`) on hand-made situations, and the
 paper's baseline left bit for bit as it was."""
 
 import dataclasses
@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from observations import observe
 
-from pj_app.scenarios import load as load_scenario
+from pj_app.scenarios import find as find_scenario
 from pj_core.behaviors.braking import clearance_danger
 from pj_core.behaviors.jackknife import predicted_jackknife_danger
 from pj_core.controller import Decision, PreventJack
@@ -65,7 +65,7 @@ def test_the_baseline_decisions_are_bit_identical_to_before_the_physical_control
     # SHA-256 of every trace column, recorded at 6ea17a0 before any of this was written.
     random_run = Twin(random_scenario(5, 0.12, seed=3), ControllerParams(), RunParams(max_steps=1500)).run()
     assert trace_digest(random_run.trace) == "9fc48427cc3f3d0dcbb83d87499c546b840189164fbe3d4b60a23419c7986ce5"
-    shipped = Twin(load_scenario("three-havs"), load_preset("baggage-tractor"), RunParams(max_steps=1500)).run()
+    shipped = Twin(find_scenario("three-havs"), load_preset("baggage-tractor"), RunParams(max_steps=1500)).run()
     assert trace_digest(shipped.trace) == "15418df7939f445ccf4459eaf46641d7b249a91439f416967e9f714610aa6349"
 
 
@@ -348,7 +348,7 @@ def test_the_physical_preset_drives_a_random_fleet_in_the_twin_without_a_safety_
 
 
 def test_a_retired_field_loads_at_its_off_value_and_any_other_value_is_a_one_line_error():
-    # escape_distance (issue 9's experiment, removed): study folders written while it existed hold 0.0.
+    # escape_distance (an experiment that was not kept): study folders written while it existed hold 0.0.
     data = PHYSICAL.to_dict()
     data["physical"]["escape_distance"] = 0.0
     assert ControllerParams.from_dict(data) == PHYSICAL

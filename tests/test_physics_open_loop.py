@@ -106,7 +106,7 @@ TURN_TIME = 30.0
 
 ANGLE_TOLERANCE = math.radians(0.1)
 """Steady-state articulation tolerance. The wheels creep sideways under the cornering force (soft
-contacts, SPEC 9); measured here the errors stay below 0.01°, and 0.1° is ten times that and still 900
+contacts, docs/physics_model.md); measured here the errors stay below 0.01°, and 0.1° is ten times that and still 900
 times finer than the 90° jackknife limit the controller guards."""
 
 
@@ -183,8 +183,8 @@ def test_a_constant_steering_angle_gives_the_kinematic_turning_radius_and_articu
     last_10_s = trace.time > TURN_TIME - 10.0
     radius = fit_circle_radius(trace.rear_axle[last_10_s])
     # A slip angle α of the wheels (lateral creep of the soft contacts) changes the radius by about
-    # R²·α/l0 = 40 m/rad · α here: 0.5 % (4 cm) allows α ≈ 0.06°, a quarter of the 0.25° SPEC 9 saw in a
-    # tighter turn; measured: 0.004 %.
+    # R²·α/l0 = 40 m/rad · α here: 0.5 % (4 cm) allows α ≈ 0.06°, a quarter of the 0.25° MuJoCo's soft contacts
+    # give in a tighter turn; measured: 0.004 %.
     assert radius == pytest.approx(nominal, rel=5e-3)
 
     physical = articulation(trace.headings[-1])

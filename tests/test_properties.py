@@ -1,4 +1,4 @@
-"""Property tests: the paper's guarantee holds for what is executed (section 4.5, SPEC 4).
+"""Property tests: the paper's guarantee holds for what is executed (section 4.5).
 
 Whatever the situation, the action the controller executes never jackknifes a HAV and never makes two
 footprints overlap in the next step.

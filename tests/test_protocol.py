@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pj_app.cli import main
-from pj_app.scenarios import load
+from pj_app.scenarios import find as find_scenario
 from pj_core.controller import Observation, PreventJack
 from pj_core.params import ControllerParams, load_preset
 from pj_core.protocol import (
@@ -45,12 +45,12 @@ def test_prevent_jack_and_the_reference_controller_both_satisfy_the_protocol():
     context = ControlContext((HAVGeometry((3.0, 4.0)),), World())
     assert isinstance(PreventJack(context.geometries), Controller)
     assert isinstance(PathFollowing(context), Controller)
-    assert isinstance(Twin(load("one-tug"), PARAMS).controller, PreventJack)  # the default
+    assert isinstance(Twin(find_scenario("one-tug"), PARAMS).controller, PreventJack)  # the default
 
 
 @pytest.mark.parametrize("name", ["twin", "actuated", "physics"])
 def test_the_reference_controller_brings_one_tug_to_both_goals_in_every_simulator(name):
-    result = simulator(name, load("one-tug"), REFERENCE, 3000).run()
+    result = simulator(name, find_scenario("one-tug"), REFERENCE, 3000).run()
     assert result.outcome == "success"
     assert result.summary["havs"][0]["reached"] == 2
     assert result.summary["havs"][0]["path_deviation"] is not None  # the judge read its planned paths
@@ -59,7 +59,7 @@ def test_the_reference_controller_brings_one_tug_to_both_goals_in_every_simulato
 
 
 def test_the_reference_controller_does_not_avoid_the_crossing_three_havs_prevent_jack_gets_through():
-    result = Twin(load("three-havs"), PARAMS, RunParams(max_steps=3000), controller=REFERENCE).run()
+    result = Twin(find_scenario("three-havs"), PARAMS, RunParams(max_steps=3000), controller=REFERENCE).run()
     assert result.outcome == "success"
     assert result.summary["collision_events"] > 0
 
@@ -88,7 +88,7 @@ def test_controller_parameters_are_bound_to_the_signature_before_any_work(tmp_pa
     file.write_text(json.dumps({"speed_fraction": 2.0}))
     spec = load_controller("pj_core.reference:PathFollowing", str(file))
     with pytest.raises(ControllerError, match="failed to build: ControllerError: PathFollowing.speed_fraction"):
-        Twin(load("one-tug"), PARAMS, controller=spec)
+        Twin(find_scenario("one-tug"), PARAMS, controller=spec)
 
 
 FAULTS = {
@@ -105,12 +105,12 @@ def test_a_wrong_command_is_one_line_naming_the_controller_and_the_step_in_every
     message = FAULTS[fault]
     spec = ControllerSpec("controllers:Faulty", {"fault": fault, "at_step": 3})
     with pytest.raises(ControllerError, match=f"^controller controllers:Faulty at step 3: {message}") as error:
-        simulator(name, load("three-havs"), spec, 10).run()
+        simulator(name, find_scenario("three-havs"), spec, 10).run()
     assert "\n" not in str(error.value)
 
 
 def test_the_judge_reads_the_deadlock_rule_from_the_commands_diagnostics():
-    scenario = load("crossing-two")
+    scenario = find_scenario("crossing-two")
     blocked = Twin(scenario, PARAMS, RunParams(max_steps=50), controller=ControllerSpec("controllers:Standing")).run()
     assert (blocked.outcome, blocked.summary["steps"]) == ("deadlock", 1)
     unblocked = Twin(scenario, PARAMS, RunParams(max_steps=50),
@@ -132,7 +132,7 @@ def test_a_hav_that_is_not_active_stands_whatever_the_command_says():
 
 
 def test_a_class_can_be_given_directly_and_is_built_for_the_scenario():
-    result = Twin(load("crossing-two"), PARAMS, RunParams(max_steps=20), controller=PathFollowing).run()
+    result = Twin(find_scenario("crossing-two"), PARAMS, RunParams(max_steps=20), controller=PathFollowing).run()
     assert result.summary["steps"] == 20 and result.summary["havs"][0]["distance"] > 0
 
 

@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 
 from pj_app import recording as rl
+from pj_core.events import Event, EventKind, Outcome
 from pj_core.run import RunParams
 from pj_core.scenario_random import random_scenario
 from pj_core.twin import Twin
@@ -45,7 +46,7 @@ def synthetic_trace(lengths, n_steps, world=PLANE, offset=0.0, dt=0.05):
 def two_simulator_runs(n_steps=60):
     twin = synthetic_trace(LENGTHS, n_steps)
     physics = pd.DataFrame(synthetic_trace(LENGTHS, n_steps, offset=0.5))
-    events = [{"step": 3, "hav": 0, "event": "replan"}, {"step": 9, "hav": 1, "event": "collision", "other": 0}]
+    events = [Event(3, 0, EventKind.REPLAN), Event(9, 1, EventKind.FOOTPRINT, other=0)]
     paths = [{"step": 0, "hav": 0, "xy": np.linspace((100.0, 100.0), (150.0, 100.0), 20)},
              {"step": 30, "hav": 0, "xy": np.linspace((120.0, 100.0), (150.0, 100.0), 20)}]  # fmt: skip
     maps = {"hav": 1, "steps": np.arange(0, n_steps, 2), "speeds": np.linspace(-1.0, 4.0, 6),
@@ -100,13 +101,13 @@ def with_outcome(runs, outcome="deadlock"):
     return runs
 
 
-PER_PAIR = pd.DataFrame({"hav": [0, 1], "pair": ["twin-physics"] * 2, "split_step": [12, -1]})
+PER_PAIR = pd.DataFrame({"hav": [0, 1], "pair": ["twin_physics"] * 2, "split_step": [12, -1]})
 
 
 @pytest.fixture(scope="module")
 def recording(tmp_path_factory):
     runs, divergence = two_simulator_runs()
-    divergence = divergence.rename(columns=lambda c: c if c in ("t", "hav") else f"twin-physics_{c}")
+    divergence = divergence.rename(columns=lambda c: c if c in ("t", "hav") else f"twin_physics_{c}")
     path = tmp_path_factory.mktemp("rrd") / "recording.rrd"
     return rl.write_recording(path, with_outcome(runs), divergence=divergence, follow=1, per_pair=PER_PAIR)
 
@@ -124,8 +125,8 @@ def test_the_recording_holds_the_documented_temporal_entities(recording):
     found = components_in(recording)
     temporal = rl.expected_entity_paths("twin", LENGTHS, planned=[0], context_havs=[1], safety_havs=[0, 1])
     temporal |= rl.expected_entity_paths("physics", LENGTHS, safety_havs=[0, 1])
-    temporal |= {f"divergence/v{i}/{m}/twin-physics" for i in (0, 1) for m in ("position_error_m", "heading_error_deg")}
-    temporal |= {"divergence/v0/split/twin-physics", "events/comparison"}
+    temporal |= {f"divergence/v{i}/{m}/twin_physics" for i in (0, 1) for m in ("position_error_m", "heading_error_deg")}
+    temporal |= {"divergence/v0/split/twin_physics", "events/comparison"}
     assert temporal <= set(found), sorted(temporal - set(found))
     static = {"world", "world/grid", "world/scale", "world/goals/v0", "world/goals/v1", "context/twin/v1/axes"}
     for sim in ("twin", "physics"):
@@ -133,7 +134,7 @@ def test_the_recording_holds_the_documented_temporal_entities(recording):
         static |= {f"world/{sim}/v{i}/segment0/heading" for i in (0, 1)}
         static |= {f"world/{sim}/footprints/v{i}/name" for i in (0, 1)}
     assert set(found) == temporal | static, sorted(set(found) ^ (temporal | static))
-    assert "divergence/v1/split/twin-physics" not in found  # HAV 1 never split
+    assert "divergence/v1/split/twin_physics" not in found  # HAV 1 never split
 
 
 def test_vehicles_are_frames_with_a_static_outline_and_footprints_change_colour_only(recording):
@@ -258,19 +259,20 @@ def test_context_maps_become_frames_with_blocked_cells_red_and_fast_speeds_on_to
 
 
 def test_event_levels_and_texts_name_the_havs_and_flag_failures():
-    assert rl.event_level("chain_collision").value == "ERROR"
-    assert rl.event_level("all moving actions blocked").value == "WARN"
-    assert rl.event_level("deadlock").value == "WARN"
-    assert rl.event_level("arrived at goal 0").value == "INFO"
-    assert rl.event_text({"step": 1, "hav": 2, "event": "collision", "other": 5}) == "v2 collision (with v5)"
+    assert rl.event_level(EventKind.CHAIN).value == "ERROR"
+    assert rl.event_level(Outcome.DIVERGED).value == "ERROR"
+    assert rl.event_level(EventKind.BLOCKED).value == "WARN"
+    assert rl.event_level(Outcome.DEADLOCK).value == "WARN"
+    assert rl.event_level(EventKind.ARRIVAL).value == "INFO"
+    assert Event(1, 2, EventKind.FOOTPRINT, other=5).describe() == "v2 footprint (with v5)"
     names = ["a", "b", "tug-c", "d", "e", "tug-f"]
-    assert rl.event_text({"step": 1, "hav": 2, "event": "collision", "other": 5}, names) == \
-        "v2 tug-c collision (with v5 tug-f)"
+    assert Event(1, 2, EventKind.FOOTPRINT, other=5).describe(names) == "v2 tug-c footprint (with v5 tug-f)"
+    assert Event(1, 0, EventKind.ARRIVAL, goal=1).describe(names) == "v0 a arrival at goal 1"
 
 
 def test_divergence_columns_split_into_measure_and_pair():
-    assert rl.divergence_measure("twin-physics_position_error_m") == ("position_error_m", "twin-physics")
-    assert rl.divergence_measure("actuated-physics_heading_error_deg") == ("heading_error_deg", "actuated-physics")
+    assert rl.divergence_measure("twin_physics_position_error_m") == ("position_error_m", "twin_physics")
+    assert rl.divergence_measure("actuated_physics_heading_error_deg") == ("heading_error_deg", "actuated_physics")
     assert rl.divergence_measure("position_error_m") == ("position_error_m", "")
 
 
@@ -344,15 +346,15 @@ def test_a_comparison_goes_to_one_recording_with_every_simulator_and_the_diverge
     twin = Twin(scenario, run=RunParams(max_steps=60)).run(context_hav=0)
     errors = [0.0, 0.1, 0.0, 0.2]
     divergence = pd.DataFrame({"t": [0.0, 0.05, 0.0, 0.05], "hav": [0, 0, 1, 1],
-                               "twin-physics_position_error_m": errors})
-    per_pair = pd.DataFrame({"hav": [0, 1], "pair": ["twin-physics"] * 2, "split_step": [1, -1]})
+                               "twin_physics_position_error_m": errors})
+    per_pair = pd.DataFrame({"hav": [0, 1], "pair": ["twin_physics"] * 2, "split_step": [1, -1]})
     comparison = SimpleNamespace(scenario=scenario, runs={"twin": twin, "physics": twin}, divergence=divergence,
                                  per_pair=per_pair, errors={"physics": "diverged at step 3"})
     path = rl.write_comparison_recording(tmp_path / "recording.rrd", comparison)
     needs_rerun_cli()
     found = entity_paths_in(path)
-    assert {"world/twin/v1/segment0", "world/physics/v1/segment0", "divergence/v1/position_error_m/twin-physics",
-            "divergence/v0/split/twin-physics", "events/comparison"} <= found
+    assert {"world/twin/v1/segment0", "world/physics/v1/segment0", "divergence/v1/position_error_m/twin_physics",
+            "divergence/v0/split/twin_physics", "events/comparison"} <= found
     assert {"context/twin/v1/map", "context/physics/v0/map", "events/physics"} <= found
 
 

@@ -1,4 +1,4 @@
-"""Nothing lost, nothing silently wrong (issue 13): bad inputs, damaged study folders, two instances, orphans.
+"""Nothing lost, nothing silently wrong: bad inputs, damaged study folders, two instances, orphans.
 
 Bad inputs are generated from the schemas (hypothesis over scenario and preset JSON) and listed per option;
 each must give exit status 2, one line on stderr that names the field or option, no traceback and no

@@ -1,4 +1,4 @@
-"""Scenarios: random generation after paper 5.1 / SPEC 5, validation, and the JSON file form."""
+"""Scenarios: random generation after paper 5.1, validation, and the JSON file form."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from scipy import stats
 
 from pj_app.scenarios import SCENARIO_DIR
 from pj_core.scenario import HAVTask, Scenario
-from pj_core.scenario_io import load_scenario, save_scenario, scenario_from_dict, scenario_to_dict
+from pj_core.scenario_io import read_scenario, scenario_from_dict, scenario_to_dict, write_scenario
 from pj_core.scenario_random import PlacementError, random_hav_geometry, random_scenario, torus_size
 from pj_core.vehicle import MAX_TRAILERS, HAVGeometry, chains_intersect
 from pj_core.world import World
@@ -151,7 +151,7 @@ def test_bad_arguments_to_random_scenario_name_the_argument(arguments, message):
         random_scenario(**{"n_havs": 3, "density": 0.1, **arguments})
 
 
-# --- the distributions of SPEC 5 ------------------------------------------------------------------
+# --- the distributions of paper 5.1 ------------------------------------------------------------------
 
 
 def test_trailer_counts_follow_the_rounded_rayleigh_restricted_to_one_to_ten(geometries):
@@ -188,7 +188,7 @@ def test_trailer_wheelbases_are_uniform_between_2_and_12_m(geometries):
 
 
 def test_padded_lengths_and_the_trailer_mask_mark_the_real_joints():
-    scenario = load_scenario(CROSSING)
+    scenario = read_scenario(CROSSING)
     padded = scenario.lengths_padded(fill=1.0)
     mask = scenario.trailer_mask()
     assert padded.shape == (2, MAX_TRAILERS + 1) and mask.shape == (2, MAX_TRAILERS)
@@ -249,8 +249,8 @@ def test_a_scenario_needs_havs_with_the_same_number_of_goals():
 def test_a_random_scenario_survives_a_file_round_trip(tmp_path):
     scenario = random_scenario(6, 0.2, world="torus", seed=5)
     path = tmp_path / "random.json"
-    save_scenario(scenario, path)
-    loaded = load_scenario(path)
+    write_scenario(scenario, path)
+    loaded = read_scenario(path)
     assert (loaded.name, loaded.seed, loaded.world) == (scenario.name, scenario.seed, scenario.world)
     assert [h.geometry for h in loaded.havs] == [h.geometry for h in scenario.havs]
     np.testing.assert_array_equal(loaded.starts[:, :2], scenario.starts[:, :2])
@@ -263,7 +263,7 @@ def test_a_random_scenario_survives_a_file_round_trip(tmp_path):
 def test_files_hold_headings_in_degrees_and_scenarios_hold_radians(tmp_path):
     path = tmp_path / "two.json"
     path.write_text(json.dumps(two_hav_dict()))
-    scenario = load_scenario(path)
+    scenario = read_scenario(path)
     assert scenario.havs[0].start == (0.0, 0.0, math.pi / 2)
     assert scenario.havs[0].preset == "baggage-2cart" and scenario.havs[1].preset is None
     assert scenario_from_dict(scenario_to_dict(scenario)) == scenario
@@ -271,7 +271,7 @@ def test_files_hold_headings_in_degrees_and_scenarios_hold_radians(tmp_path):
 
 
 def test_the_example_crossing_scenario_has_two_havs_whose_first_legs_cross():
-    scenario = load_scenario(CROSSING)
+    scenario = read_scenario(CROSSING)
     assert scenario.name == "crossing-two" and not scenario.world.is_torus
     assert [h.preset for h in scenario.havs] == ["baggage-2cart", "baggage-4cart"]
     legs = [np.array([h.start[:2], h.goals[0][:2]]) for h in scenario.havs]
@@ -282,12 +282,12 @@ def test_a_preset_without_lengths_is_resolved_by_the_given_resolver(tmp_path):
     data = two_hav_dict(lengths=None, preset="baggage-2cart")
     path = tmp_path / "preset.json"
     path.write_text(json.dumps(data))
-    scenario = load_scenario(path, resolve_preset={"baggage-2cart": (1.8, 1.3, 2.4, 1.3, 2.4)}.__getitem__)
+    scenario = read_scenario(path, resolve_preset={"baggage-2cart": (1.8, 1.3, 2.4, 1.3, 2.4)}.__getitem__)
     assert scenario.havs[1].geometry.lengths == (1.8, 1.3, 2.4, 1.3, 2.4)
     with pytest.raises(ValueError, match=r"preset\.json: havs\[1\]: gives preset 'baggage-2cart' but no 'lengths'"):
-        load_scenario(path)
+        read_scenario(path)
     with pytest.raises(ValueError, match=r"havs\[1\]\.preset 'baggage-2cart' could not be resolved"):
-        load_scenario(path, resolve_preset={}.__getitem__)
+        read_scenario(path, resolve_preset={}.__getitem__)
 
 
 def nan_in_start_y(text: str) -> str:
@@ -348,10 +348,10 @@ def test_every_bad_file_gives_a_one_line_value_error_with_the_path_and_the_field
     path = tmp_path / "bad.json"
     path.write_text(text)
     with pytest.raises(ValueError, match=re.escape(str(path)) + ": .*" + message) as error:
-        load_scenario(path)
+        read_scenario(path)
     assert "\n" not in str(error.value)
 
 
 def test_a_missing_file_is_a_value_error_naming_the_path(tmp_path):
     with pytest.raises(ValueError, match=r"missing\.json: cannot read scenario file"):
-        load_scenario(tmp_path / "missing.json")
+        read_scenario(tmp_path / "missing.json")

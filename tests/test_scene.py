@@ -1,4 +1,4 @@
-"""The physics scene: the same controller in MuJoCo, judged like the twin (issue 4)."""
+"""The physics scene: the same controller in MuJoCo, judged like the twin."""
 
 import dataclasses
 import math
@@ -37,12 +37,12 @@ def single_comparison():
 def test_a_single_tractor_drives_the_twin_path_in_physics(single_comparison):
     row = single_comparison.per_pair.iloc[0]
     hav = single_comparison.per_hav.iloc[0]
-    assert single_comparison.physics.outcome == "success" and row.pair == "twin-physics"
+    assert single_comparison.physics.outcome == "success" and row.pair == "twin_physics"
     # Same path to within half a metre at equal arc length (the arrival tolerance is 1 m).
     assert row.frechet_m < 0.5 and row.hausdorff_m < 0.5
     # Timing: the speed ramp at a = 1 m/s² costs v_max / (2a) = 2 s against the twin's instant start.
     assert 1.5 < row.arrival_delay_s < 3.0
-    assert hav.physics_jackknife_events == 0 and hav.physics_collision_events == 0
+    assert hav.physics_jackknife_events == 0 and hav.physics_footprint_events == 0
     assert row.outcome_agree and row.events_agree
 
 
@@ -107,7 +107,7 @@ def test_a_timestep_that_does_not_divide_the_control_step_is_refused():
 
 def test_the_shipped_scenes_load_with_their_presets():
     for name, count in (("three-havs", 3), ("ten-havs", 10)):
-        scenario = scenarios.load(name)
+        scenario = scenarios.find(name)
         assert len(scenario.havs) == count and all(h.preset for h in scenario.havs)
 
 
@@ -165,13 +165,13 @@ def test_the_articulation_from_segment_headings_is_the_articulation_of_the_yaw_j
 def one_tug():
     from pj_app import scenarios
 
-    return compare.compare(scenarios.load("one-tug"), PARAMS, context_hav=None,
+    return compare.compare(scenarios.find("one-tug"), PARAMS, context_hav=None,
                            simulators=("actuated", "physics"))
 
 
 def test_a_lone_tug_driving_to_two_goals_follows_the_actuated_twin_over_the_whole_run(one_tug):
     row = one_tug.per_pair.iloc[0]
-    assert row.pair == "actuated-physics" and row.split_step == -1  # alone: no evasive decision splits them
+    assert row.pair == "actuated_physics" and row.split_step == -1  # alone: no evasive decision splits them
     # Half the 1 m arrival tolerance, over ~90 m of driving (measured 0.19 m).
     assert row.max_error_before_split_m <= 0.5
     arrival = one_tug.physics.summary["steps"] * PARAMS.dt  # the run ends at the second arrival
@@ -179,7 +179,7 @@ def test_a_lone_tug_driving_to_two_goals_follows_the_actuated_twin_over_the_whol
     assert one_tug.outcomes() == {"actuated": "success", "physics": "success"}
 
 
-# ------------------------------------------------------------------- controller against vehicle (issue 9.5)
+# ------------------------------------------------------------------- controller against vehicle
 
 
 @pytest.mark.parametrize("path, value, field", [
@@ -192,7 +192,7 @@ def test_a_controller_beyond_the_vehicle_is_refused_in_one_line_before_anything_
     def no_model(*args, **kwargs):
         raise AssertionError("the scene built a model before checking the controller")
 
-    monkeypatch.setattr(scene_module, "fleet_spec", no_model)
+    monkeypatch.setattr(scene_module, "FleetBackend", no_model)
     expected = re.escape(f"ControllerParams.{field} = ") + ".* above vehicle 0"
     with pytest.raises(ValueError, match=expected) as error:
         PhysicsScene(one_tractor(), ControllerParams().replace(path, value), RUN)

@@ -1,6 +1,6 @@
-"""The split physics model (one MjModel per vehicle on `mujoco.batch`, issue 11) against the fleet model.
+"""The split physics model (one MjModel per vehicle on `mujoco.batch`) against the fleet model.
 
-"Same physics" is judged open loop (SPEC 7): the fleet scene's decisions replayed through both models.
+"Same physics" is judged open loop: the fleet scene's decisions replayed through both models.
 Closed loop, a 1e-14 m difference grows chaotically, so closed-loop runs are compared only for repeatability.
 """
 
@@ -17,7 +17,7 @@ PARAMS = load_preset("baggage-tractor")
 SPLIT = PhysicsParams(split_vehicles=True)
 
 OPEN_LOOP_TOLERANCE_M = 1e-3
-"""Issue 11: replayed commands through the split model give the fleet model's rear axles within 1 mm."""
+"""Replayed commands through the split model give the fleet model's rear axles within 1 mm."""
 
 
 def decisions(scenario, steps, physics=None):
@@ -34,7 +34,7 @@ def decisions(scenario, steps, physics=None):
 
 @pytest.fixture(scope="module")
 def three_havs():
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     return scenario, *decisions(scenario, 500)
 
 
@@ -50,7 +50,7 @@ def test_the_split_model_drives_the_fleet_models_paths_open_loop(three_havs, nam
     if steps is None:
         scenario, speeds, steerings, _ = three_havs
     else:
-        scenario = scenarios.load(name)
+        scenario = scenarios.find(name)
         speeds, steerings, _ = decisions(scenario, steps)
     fleet = PhysicsScene(scenario, PARAMS).replay(speeds, steerings)
     split = PhysicsScene(scenario, PARAMS, physics=SPLIT).replay(speeds, steerings)
@@ -63,7 +63,7 @@ def test_the_split_model_drives_the_fleet_models_paths_open_loop(three_havs, nam
 def test_the_split_model_brakes_like_the_fleet_model():
     # A raw stop (no downward ramp) from 3 m/s puts the service brakes on within a control step: the split model
     # must rewind and take those control steps substep by substep with the pedal from each rim-speed reading.
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     physics = PhysicsParams(deceleration=float("inf"))
     n = scenario.n_havs
     speeds = np.concatenate([np.full((80, n), 3.0), np.zeros((40, n))])
@@ -77,7 +77,7 @@ def test_the_split_model_brakes_like_the_fleet_model():
 
 
 def test_the_split_model_repeats_bit_for_bit_on_one_or_two_threads():
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     run = RunParams(max_steps=150)
     one = PhysicsScene(scenario, PARAMS, run, SPLIT).run()
     two = PhysicsScene(scenario, PARAMS, run, PhysicsParams(split_vehicles=True, threads=2)).run()

@@ -1,4 +1,4 @@
-"""The validation study (issue 14): random baggage fleets in the ideal twin, the actuated twin and MuJoCo."""
+"""The validation study: random baggage fleets in the ideal twin, the actuated twin and MuJoCo."""
 
 from __future__ import annotations
 
@@ -39,7 +39,8 @@ def test_a_fleet_of_one_preset_has_only_that_vehicle():
     (["validity", "--parameter", "mu"], "unknown validity parameter 'mu'"),
     (["validity", "--parameter", "friction", "--values", "0.4,3"], "friction must be in [0.05, 1.5]"),
     (["validity", "--parameter", "payload", "--values", "-10"], "payload must be in [0, 3000]"),
-    (["validity", "--parameter", "timestep", "--values", "0.003"], "must divide the 20 ms sampling period"),
+    (["validity", "--parameter", "timestep", "--values", "0.003"],
+     "timestep 0.003 s: PhysicsParams.timestep must be a whole fraction of the control step"),
     (["validity", "--parameter", "wheel_shape", "--values", "cube"], "one of sphere, cylinder, ellipsoid"),
     (["validity", "--parameter", "speed_limit", "--values", "6"], "speed_limit must be in [0.5, 4]"),
     (["validate", "--presets", "physical,physical"], "--presets lists a value twice"),
@@ -93,7 +94,7 @@ def test_a_run_of_the_study_is_the_comparison_of_its_scenario():
     for sim in validation.SIMULATORS:
         assert row[f"outcome_{sim}"] == result.runs[sim].outcome
         assert row[f"steps_{sim}"] == result.runs[sim].summary["steps"]
-    assert row["twin_physics_hausdorff_max"] == result.per_pair.query("pair == 'twin-physics'")["hausdorff_m"].max()
+    assert row["twin_physics_hausdorff_max"] == result.per_pair.query("pair == 'twin_physics'")["hausdorff_m"].max()
 
 
 # --- the report ------------------------------------------------------------------------------------------
@@ -182,7 +183,8 @@ def test_physics_and_kinematics_sweep_the_same_path_on_the_low_speed_turn(capsys
     # more carts cut further inside and sweep wider (on-axle chain: R_N falls with every trailer)
     assert table.loc["baggage-4cart", "physics_off_tracking"] > table.loc["baggage-1cart", "physics_off_tracking"] + 0.5
     assert table.loc["baggage-4cart", "physics_swept_width"] > table.loc["baggage-1cart", "physics_swept_width"]
-    # sphere wheels on dry ground creep by ~0.25° of slip (SPEC 9): at 1 m/s that is millimetres, not centimetres
+    # sphere wheels on dry ground creep by ~0.25° of slip (docs/physics_model.md): at 1 m/s that is millimetres,
+    # not centimetres
     for measure in ("off_tracking", "swept_width", "front_swing", "rear_swing"):
         assert table[f"difference_{measure}"].abs().max() < 0.02
     out = tmp_path / "swept.csv"

@@ -49,7 +49,7 @@ def tools():
 
 
 def test_the_default_layout_shows_vehicles_the_follow_view_and_the_signals(tools, tmp_path):
-    scenario = scenarios.load("three-havs")
+    scenario = scenarios.find("three-havs")
     params = load_preset("baggage-tractor")
     result = Twin(scenario, params, RunParams(max_steps=300)).run(context_hav=0)
     rrd = rl.write_twin_recording(tmp_path / "twin.rrd", scenario, result, follow=0)

@@ -1,4 +1,4 @@
-"""The wheel collision shapes of the MJCF generator and the failure case of each, open loop (issue 14).
+"""The wheel collision shapes of the MJCF generator and the failure case of each, open loop.
 
 Measured on a 2-cart tractor at 10 ms (`pj_mujoco.identify.wheel_contact`): sphere and ellipsoid wheels creep (a 0.23°
 side-slip of the rear axle in a 2 m/s, 20° turn: MuJoCo's soft Coulomb contact, not a tyre model) and
@@ -20,7 +20,8 @@ from pj_mujoco.model import mjcf
 from pj_mujoco.model.vehicle_spec import WHEEL_SHAPES, preset
 
 CREEP_LIMIT = math.radians(0.5)
-"""Largest side-slip angle of the rear axle that still counts as creep [rad]: twice the 0.25° SPEC 9 reports."""
+"""Largest side-slip angle of the rear axle that still counts as creep [rad]: twice the 0.25° MuJoCo's soft
+contacts give (docs/physics_model.md)."""
 
 NO_SLIP = 0.01
 """A servo error or drive slip below 1 % is what the no-slip model assumes."""

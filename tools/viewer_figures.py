@@ -34,10 +34,12 @@ def _viewer_check():
 
 def first_collision(comparison, simulator: str = "physics") -> tuple[int, int]:
     """(step, hav) of the first footprint collision of `simulator`'s run (else of any run; else (last step, 0))."""
+    from pj_core.events import EventKind
+
     for sim in (simulator, *comparison.runs):
-        events = [e for e in comparison.runs[sim].events if e["event"] == "collision"]
+        events = [e for e in comparison.runs[sim].events if e.kind is EventKind.FOOTPRINT]
         if events:
-            return int(events[0]["step"]), int(events[0]["hav"])
+            return events[0].step, events[0].hav
     return int(comparison.runs[simulator].summary["steps"]), 0
 
 
@@ -124,7 +126,7 @@ def main(argv=None) -> int:
     from pj_mujoco.harness import compare
     from pj_mujoco.params import COMPARISON_RUN
 
-    comparison = compare.compare(scenarios.load("three-havs"), load_preset("baggage-tractor"), COMPARISON_RUN,
+    comparison = compare.compare(scenarios.find("three-havs"), load_preset("baggage-tractor"), COMPARISON_RUN,
                                  context_hav=0)
     with tempfile.TemporaryDirectory() as folder:
         report = make_figures(comparison, args.out, Path(folder), tools)

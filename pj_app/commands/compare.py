@@ -19,12 +19,8 @@ import dataclasses
 import math
 
 from pj_app.commands import add_controller_arguments, add_viewer_arguments, controller_spec, default, viewer_from_args
+from pj_mujoco.harness import simulators as registry
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
-
-SIMULATORS = ("twin", "actuated", "physics")
-"""The simulators `pj_mujoco.harness.compare` knows (kept here so that --help needs no MuJoCo import)."""
-
-DEFAULT_SIMULATORS = ("twin", "actuated", "physics")
 
 
 def add_physics_arguments(parser) -> None:
@@ -38,8 +34,8 @@ def add_physics_arguments(parser) -> None:
                         help="control-step cap (default %(default)s)")
     parser.add_argument("--timestep", type=float, default=default(PhysicsParams, "timestep"),
                         help="MuJoCo timestep [s] (default %(default)s)")
-    parser.add_argument("--simulators", default=",".join(DEFAULT_SIMULATORS),
-                        help=f"comma-separated, at least two of {','.join(SIMULATORS)} (default %(default)s)")
+    parser.add_argument("--simulators", default=",".join(registry.NAMES),
+                        help=f"comma-separated, at least two of {','.join(registry.NAMES)} (default %(default)s)")
     add_controller_arguments(parser)
     parser.add_argument("--out", required=True, help="output folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -150,7 +146,7 @@ def run_command(args) -> int:
     viewer = viewer_from_args(args)
     if viewer is not None and args.no_recording:
         raise ValueError("--spawn, --connect and --serve show the recording: drop --no-recording")
-    scenario = scenarios.load(args.scenario)
+    scenario = scenarios.find(args.scenario)
     out = Path(args.out)
     check_writable(out)
     if not 0 <= args.context_hav < len(scenario.havs):
@@ -216,11 +212,7 @@ def progress_bars(max_steps: int):
 
 def parse_simulators(text: str) -> tuple[str, ...]:
     """--simulators as a tuple; ValueError naming the option for an unknown or repeated name, or fewer than two."""
-    names = tuple(name.strip() for name in text.split(","))
-    unknown = [name for name in names if name not in SIMULATORS]
-    if unknown or len(set(names)) != len(names) or len(names) < 2:
-        raise ValueError(f"--simulators must list at least two different names of {','.join(SIMULATORS)}; got {text!r}")
-    return names
+    return registry.check_names((name.strip() for name in text.split(",")), "--simulators", at_least=2)
 
 
 PAIR_COLUMNS = ["hav", "name", "pair", "split_step", "mean_error_before_split_m", "max_error_before_split_m",
@@ -244,8 +236,8 @@ def format_comparison(result) -> str:
                  "none; *_before_split: up to it; frechet: equal arc length; hausdorff: from the shorter path; lengths "
                  "in m, delay in s)")
     for sim, run in result.runs.items():
-        events = [e for e in run.events if e["event"] in ("jackknife", "collision", "chain_collision")]
+        events = [event for event in run.events if event.kind.is_safety]
         for event in events[:10]:
-            other = f" and HAV {event['other']}" if "other" in event else ""
-            lines.append(f"{sim} {event['event']} at step {event['step']}: HAV {event['hav']}{other}")
+            other = f" and HAV {event.other}" if event.other is not None else ""
+            lines.append(f"{sim} {event.kind.value} at step {event.step}: HAV {event.hav}{other}")
     return "\n".join(lines)

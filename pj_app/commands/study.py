@@ -69,7 +69,7 @@ def register(subparsers) -> None:
     avoid.add_argument("--max-steps", type=int, default=AVOID_JACK.max_steps, help="step cap (default %(default)s)")
 
     params = studies.add_parser("params", parents=[common], help="paper 5.2: one parameter at a time (3,700 runs)",
-                                description="The parameter study (paper 5.2, SPEC 4): one parameter at a time "
+                                description="The parameter study (paper 5.2): one parameter at a time "
                                             "from the baseline (--params), the same scenarios for every value.")
     params.add_argument("--parameters", default=None,
                         help=f"comma-separated parameter paths (default: {', '.join(DEFAULT_PARAMETERS)})")
@@ -85,7 +85,7 @@ def register(subparsers) -> None:
                         help="also install the tuned set as this preset file, e.g. pj_core/data/presets/tuned.json "
                              "to replace the shipped one (it is always saved as DIR/tuned.json)")
     validate = studies.add_parser(
-        "validate", parents=[execution], help="random baggage fleets in twin, actuated twin and MuJoCo (issue 14)",
+        "validate", parents=[execution], help="random baggage fleets in twin, actuated twin and MuJoCo",
         description="Random fleets of baggage tractors (1-4 carts) on a plane, each run in the ideal twin, the "
                     "actuated twin and MuJoCo with the same controller preset (pj_studies/validation.py).")
     validity = studies.add_parser(

@@ -61,7 +61,7 @@ def run_command(args) -> int:
     simulators = parse_simulators(args.simulators)
     accelerations = _values(args.accel, "--accel")
     rates = [None] if args.steer_rate is None else [math.radians(v) for v in _values(args.steer_rate, "--steer-rate")]
-    scenario = scenarios.load(args.scenario)
+    scenario = scenarios.find(args.scenario)
     out = Path(args.out)
     check_writable(out)
     params, run_params = load_preset(args.params), dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)

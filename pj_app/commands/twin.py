@@ -53,14 +53,14 @@ def register(subparsers) -> None:
     parser.set_defaults(run=run_command)
 
 
-def load_scenario_arg(args):
+def scenario_arg(args):
     """The scenario named by --scenario, or a random one from --havs/--density/--world/--seed."""
     from pj_core.scenario_random import random_scenario
 
     if args.scenario:
-        from pj_app.scenarios import load
+        from pj_app.scenarios import find as find_scenario
 
-        return load(args.scenario)  # a file, or a shipped name; vehicle presets resolve to lengths
+        return find_scenario(args.scenario)  # a file, or a shipped name; vehicle presets resolve to lengths
     return random_scenario(args.havs, args.density, world=args.world, seed=args.seed)
 
 
@@ -75,7 +75,7 @@ def run_command(args) -> int:
     viewer = viewer_from_args(args)
     if viewer is not None and not args.rrd:
         raise ValueError("--spawn, --connect and --serve need --rrd FILE (the recording is also written there)")
-    scenario = load_scenario_arg(args)
+    scenario = scenario_arg(args)
     params = load_preset(args.params)
     run = RunParams(max_steps=args.max_steps, arrival_distance=args.arrival_distance,
                     arrival_heading=math.radians(args.arrival_heading))

@@ -10,7 +10,7 @@ of danger (to block actions) or interest (to choose among the rest) values in [0
     evade.py         interest  evade attraction                   4.3.2, eq. 14-15
     progress.py      interest  progress attraction                4.4, eq. 16
 
-The physical controller (ours, SPEC 7a, `PhysicalParams`) adds:
+The physical controller (ours, opt-in: `PhysicalParams`) adds:
 
     braking.py       danger    collision prevention over the braking rollout, others swept along
                                their velocities (replaces collision.py's check)

@@ -1,4 +1,4 @@
-"""Collision prevention over the braking distance, danger (ours, SPEC 7a; extends paper 4.3.1).
+"""Collision prevention over the braking distance, danger (ours, an opt-in extension of paper 4.3.1).
 
 The paper rolls each action out over d_coll^LA = 2 m with the others held where they are: it assumes a
 HAV stops at once. Here each action (v, φ) is rolled out as the escape it leaves:
@@ -90,18 +90,6 @@ def swept_gaps(samples, own, positions, sweeps, radii, world: World):
     return gaps
 
 
-def swept_collision_danger(samples, horizon, own, positions, velocities, radii, world: World):
-    """Number of other HAVs whose footprint, swept along its velocity over [0, T], each rollout meets.
-
-    samples: (k, A, S, 2) rear-axle rollout samples of A actions of each of k HAVs [m];
-    horizon: (k, A) each rollout's horizon T [s]; own: (k,) index of each rolling HAV in `positions`;
-    positions: (H, 2) rear axles [m]; velocities: (H, 2) estimated rear-axle velocities u_h [m/s];
-    radii: (H,) d_i [m]. returns (k, A) danger, a count >= 0.
-    """
-    sweeps = np.asarray(velocities)[None, None, :, :] * np.asarray(horizon)[:, :, None, None]
-    return (swept_gaps(samples, own, positions, sweeps, radii, world) <= 0).sum(axis=-1).astype(float)
-
-
 def braking_sweeps(velocities, latency, deceleration):
     """Each HAV's footprint sweep if it brakes too: along its velocity u_h over its braking reach
     |u_h|·t_l + |u_h|² / (2 a_b). velocities: (H, 2) [m/s]; latency, deceleration: (H,). returns (H, 2) [m]."""
@@ -113,7 +101,7 @@ def braking_sweeps(velocities, latency, deceleration):
 
 
 def clearance_danger(gaps, escape_gaps, current_gaps, clearance: float):
-    """Number of other HAVs each action comes too close to, with a clearance and an escape (ours, SPEC 7a).
+    """Number of other HAVs each action comes too close to, with a clearance and an escape (ours, opt-in).
 
     An action meets HAV h when its braking rollout's footprint meets h's swept footprint (g ≤ 0), or when
     it comes within the clearance c of it (g < c) without leading away: its rollout held over the escape

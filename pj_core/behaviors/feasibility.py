@@ -1,4 +1,4 @@
-"""Which actions a HAV can physically do, danger (ours, SPEC 7a).
+"""Which actions a HAV can physically do, danger (ours, opt-in).
 
 friction       an action asks for the lateral acceleration v² tan|φ| / l0 (rear axle on an arc of radius
                l0 / tan|φ|); above a_lat it is blocked: the tyres would slide.

@@ -2,7 +2,7 @@
 
 The path follower (pj_core.path_follow) turns the planned Dubins path into the best steering φ_C
 (eq. 9-11); this behavior spreads interest around the action (φ_C, v^max) as a unit-peak Gaussian. The physical
-controller (SPEC 7a) centres it on the fastest speed at which φ_C is friction-feasible instead: a HAV
+controller centres it on the fastest speed at which φ_C is friction-feasible instead: a HAV
 that must steer hard to hold its path is drawn to slow down for the curve rather than to run wide of it
 at full speed (which, with the friction-feasible action set, replans forever and livelocks).
 """
@@ -32,7 +32,7 @@ def goal_interest(target_steering, speeds, steerings, v_max, params: GoalParams)
 
 def curve_speed(target_steering, wheelbase, lateral_acceleration, v_max: float):
     """The fastest speed [m/s] at which a truck can steer φ_C within its friction limit, capped at v^max:
-    v = √(a_lat · l0 / tan|φ_C|) (from v² tan|φ| / l0 ≤ a_lat; the physical controller, SPEC 7a).
+    v = √(a_lat · l0 / tan|φ_C|) (from v² tan|φ| / l0 ≤ a_lat; the physical controller).
 
     All arguments (H,) or scalars: φ_C [rad], l0 [m], a_lat [m/s²].
     """

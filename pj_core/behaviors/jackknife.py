@@ -9,7 +9,7 @@ pointless: one step can change δ_j by at most Δt·(|Θ̇_j| + |Θ̇_{j−1}|) 
 is further than that bound from the limit cannot jackknife with any action, so its danger map is exactly
 zero without a rollout (`can_reach_limit`).
 
-The physical variant (`predicted_jackknife_danger`, ours, SPEC 7a) predicts the articulation along each
+The physical variant (`predicted_jackknife_danger`, ours, opt-in) predicts the articulation along each
 action's braking rollout with the steering ramping at φ̇^max instead of one step of instant steering.
 """
 
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pj_core import acceleration
+from pj_core import kernel_seam
 from pj_core.vehicle import articulation
 
 
@@ -52,7 +52,7 @@ def predicted_jackknife_danger(headings, lengths, valid, speed, steering, curren
                                n_steps: int):
     """1 where an action's braking rollout (pj_core.behaviors.braking) articulates a joint past the limit.
 
-    The physical variant (ours, SPEC 7a): the speed is held for t_l and then brakes at a_b to rest while
+    The physical variant (ours, opt-in): the speed is held for t_l and then brakes at a_b to rest while
     the steering ramps from φ_now toward the action's φ at φ̇^max, and the full kinematics (eq. 1-2) run
     along it in `n_steps` RK4 steps of equal arc length, the steering of each taken at its middle. A
     joint already beyond the limit may not articulate further than it is now (limit max(δ^max_p,
@@ -75,7 +75,7 @@ def predicted_jackknife_danger(headings, lengths, valid, speed, steering, curren
     lengths = np.asarray(lengths, dtype=float)
     turn = np.tan(phi) / lengths[:, :1, None] * step[..., None]  # (k, A, M) truck heading change per step
     scaled = -step[..., None] / lengths[:, None, 1:]  # (k, A, N): −ds / l_j
-    kernels = acceleration.kernels()
+    kernels = kernel_seam.kernels()
     if kernels is not None:  # the same steps, compiled (pj_kernels.kernels.jackknife_rollout)
         exceeded = kernels.jackknife_rollout(np.ascontiguousarray(start), np.ascontiguousarray(scaled),
                                              np.ascontiguousarray(turn), np.ascontiguousarray(bound[:, 0, :]),

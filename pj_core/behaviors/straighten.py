@@ -5,7 +5,7 @@
 on every action with φ = 0, and 0 on all others. f(0) ≈ 0.095 and f(π) ≈ 1.98, so the raw sum grows
 with the number of trailers and is not in [0, 1] as the paper says interest values are: a straight HAV
 with 8 trailers already gets ≈ 0.59 on the φ = 0 column, which beats the goal Gaussian at any other
-steering angle and keeps the truck from turning. SPEC 4 item 3 therefore normalizes by the largest
+steering angle and keeps the truck from turning. We therefore normalize by the largest
 possible value, 2·Σ_j j^−0.2, so that I_J ∈ [0, 1) (`StraightenParams.normalize`, on by default).
 """
 

@@ -1,12 +1,8 @@
-"""The comparison harness: one scenario in up to three simulators, and how far their runs diverge (SPEC 7).
+"""The comparison harness: one scenario in up to three simulators, and how far their runs diverge.
 
-    twin      the ideal kinematic twin (the paper's simulation: speed and steering act at once)
-    actuated  the actuated twin: the same kinematics driven through the physics' actuator model
-    physics   MuJoCo
-
-All use the same controller type and parameters and produce the same trace format. The pairs answer
-different questions: twin–actuated what the actuator limits do, actuated–physics the error of the
-kinematic model itself, twin–physics what a user of the paper's kinematic results gets in reality.
+The simulators and the compared pairs are `pj_mujoco.harness.simulators`' (twin, actuated, physics; the pairs
+twin_physics, actuated_physics, twin_actuated). All use the same controller type and parameters and produce the
+same trace format.
 
 Per HAV and pair (A, B) (`per_pair`; `pj_core.divergence` explains each measure and its bias):
 
@@ -20,16 +16,13 @@ Per HAV and pair (A, B) (`per_pair`; `pj_core.divergence` explains each measure 
     hausdorff_m                     directed Hausdorff distance from the path that got less far to the other
     arrival_delay_s                 t_B − t_A of the arrival at the last goal both reached
     overshoot_difference_m          B's rest overshoot minus A's at that goal
-    outcome_agree                   both runs end the same way (success, deadlock, livelock, error)
+    outcome_agree                   both runs end the same way (success, deadlock, livelock, diverged)
     events_agree, first_event_a/b   both have the same safety events (kind and other HAV); the first of each
 
 Per HAV and simulator (`per_hav`): goals reached, rest overshoot past each goal (max), and the counts of
 jackknife, footprint and chain events. The time series (`divergence`): time-aligned position and heading
-error per pair.
-
-The measures this file used to report over a time window (Fréchet "over the common window", "before the
-split") were biased: before the split they equal the difference of the path lengths, i.e. the start-up lag
-v²/(2a) (docs/comparison.md). They are gone; the shape measures above are taken at equal arc length.
+error per pair. Shape is compared at equal arc length: before the split a time window would measure the
+start-up lag v²/(2a) instead (docs/comparison.md).
 """
 
 from __future__ import annotations
@@ -46,27 +39,17 @@ import pandas as pd
 
 import pj_kernels
 from pj_core import divergence
+from pj_core.clocks import Clocks
+from pj_core.events import SAFETY_EVENTS, Event, EventKind, Outcome
 from pj_core.params import ControllerParams
 from pj_core.protocol import ControllerSpec
 from pj_core.run import RunParams, RunResult
 from pj_core.scenario import Scenario
-from pj_core.twin import Twin
-from pj_mujoco.harness.actuated import actuated_twin
+from pj_mujoco.harness import simulators as registry
+from pj_mujoco.harness.simulators import PAIRS, pair_name
 from pj_mujoco.model.vehicle_spec import VehicleSpec
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
-from pj_mujoco.sim.scene import PhysicsDiverged, PhysicsScene
-
-SIMULATORS = ("twin", "actuated", "physics")
-"""Every simulator the harness runs, in the order tables list them."""
-
-PAIRS = (("twin", "physics"), ("actuated", "physics"), ("twin", "actuated"))
-"""The compared pairs (A, B); measures are B relative to A."""
-
-SAFETY_EVENTS = ("jackknife", "collision", "chain_collision")
-
-
-def pair_name(a: str, b: str) -> str:
-    return f"{a}-{b}"
+from pj_mujoco.sim.scene import PhysicsDiverged
 
 
 @dataclass
@@ -96,22 +79,21 @@ class Comparison:
     def physics_error(self) -> str | None:
         return self.errors.get("physics")
 
-    def outcome(self, simulator: str) -> str:
-        """How a simulator's run ended; "error" where the physics blew up."""
-        return "error" if simulator in self.errors else self.runs[simulator].outcome
+    def outcome(self, simulator: str) -> Outcome:
+        """How a simulator's run ended; diverged where the physics blew up."""
+        return Outcome.DIVERGED if simulator in self.errors else self.runs[simulator].outcome
 
     def outcomes(self) -> dict[str, str]:
-        return {name: self.outcome(name) for name in self.runs}
+        return {name: self.outcome(name).value for name in self.runs}
 
     def run_summary(self) -> dict[str, Any]:
         """One row for the whole run (the sweep's table): outcomes, event counts, per pair median and max."""
         row: dict[str, Any] = {**self.settings}
         for name, run in self.runs.items():
-            row[f"{name}_outcome"] = self.outcome(name)
+            row[f"{name}_outcome"] = self.outcome(name).value
             row[f"{name}_steps"] = run.summary["steps"]
-            for kind, key in (("jackknife", "jackknife_events"), ("footprint", "collision_events"),
-                              ("chain", "chain_collision_events")):
-                row[f"{name}_{kind}_events"] = run.summary[key]
+            for kind in SAFETY_EVENTS:
+                row[f"{name}_{kind}_events"] = run.summary[kind.summary_key]
         if "physics" in self.runs:
             row["physics_real_time_factor"] = self.physics.summary["real_time_factor"]
         for pair, group in self.per_pair.groupby("pair", sort=False):
@@ -140,33 +122,24 @@ def _per_hav_trace(trace: dict[str, np.ndarray], hav: int) -> dict[str, np.ndarr
 
 def _arrivals(result: RunResult, hav: int) -> dict[int, int]:
     """Goal index -> control step of one HAV's arrival."""
-    steps = {}
-    for event in result.events:
-        if event["hav"] == hav and event["event"].startswith("arrived at goal "):
-            steps[int(event["event"].rsplit(" ", 1)[1])] = int(event["step"])
-    return steps
+    return {event.goal: event.step for event in result.events if event.kind is EventKind.ARRIVAL and event.hav == hav}
 
 
-def _safety_events(result: RunResult, hav: int) -> list[dict[str, Any]]:
-    return [e for e in result.events if e["event"] in SAFETY_EVENTS and hav in (e["hav"], e.get("other"))]
+def _safety_events(result: RunResult, hav: int) -> list[Event]:
+    return [event for event in result.events if event.kind.is_safety and event.involves(hav)]
 
 
-def _event_text(event: dict[str, Any] | None, hav: int) -> str:
-    """"collision@374 (with 2)", or "" for none."""
+def event_text(event: Event | None, hav: int) -> str:
+    """"footprint@374 (with 2)" as seen from `hav`, or "" for none."""
     if event is None:
         return ""
-    if "other" not in event:
-        return f"{event['event']}@{event['step']}"
-    other = event["other"] if event["hav"] == hav else event["hav"]
-    return f"{event['event']}@{event['step']} (with {other})"
+    other = event.partner(hav)
+    return f"{event.kind.value}@{event.step}" + ("" if other is None else f" (with {other})")
 
 
-def _event_kinds(events: Sequence[dict[str, Any]], hav: int) -> list[tuple[str, int | None]]:
-    """(kind, other HAV) of each event, in order: what must agree between two runs (steps may differ)."""
-    kinds = []
-    for e in events:
-        other = (e["other"] if e["hav"] == hav else e["hav"]) if "other" in e else None
-        kinds.append((e["event"], other))
+def _event_kinds(events: Sequence[Event], hav: int) -> list[tuple[str, int | None]]:
+    """(kind, other HAV) of each event, sorted: what must agree between two runs (steps may differ)."""
+    kinds = [(event.kind.value, event.partner(hav)) for event in events]
     return sorted(kinds, key=lambda k: (k[0], -1 if k[1] is None else k[1]))
 
 
@@ -182,7 +155,7 @@ class _Track:
     goal: np.ndarray
     speed: np.ndarray
     arrivals: dict[int, int]
-    events: list[dict[str, Any]]
+    events: list[Event]
 
 
 def _track(result: RunResult, hav: int) -> _Track:
@@ -269,8 +242,8 @@ def measure_pair(scenario: Scenario, a: _RunView, b: _RunView, names: tuple[str,
                 _overshoot(tb, last, goals[i], ends_b) - _overshoot(ta, last, goals[i], ends_a)),
             "outcome_agree": outcomes[0] == outcomes[1],
             "events_agree": kinds_a == kinds_b,
-            "first_event_a": _event_text(ta.events[0] if ta.events else None, i),
-            "first_event_b": _event_text(tb.events[0] if tb.events else None, i),
+            "first_event_a": event_text(ta.events[0] if ta.events else None, i),
+            "first_event_b": event_text(tb.events[0] if tb.events else None, i),
         })
         series.append(pd.DataFrame({"t": np.arange(len(error)) * dt, "hav": i,
                                     f"{pair}_position_error_m": error,
@@ -291,7 +264,7 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
             overshoots = [v for k in sorted(track.arrivals) if np.isfinite(v := _overshoot(track, k, goals[i], ends))]
             row[f"{name}_overshoot_m"] = max(overshoots) if overshoots else math.nan
             for kind in SAFETY_EVENTS:
-                row[f"{name}_{kind}_events"] = sum(1 for e in track.events if e["event"] == kind)
+                row[f"{name}_{kind}_events"] = sum(1 for event in track.events if event.kind is kind)
         per_hav.append(row)
     pair_rows, series = [], None
     for a, b in PAIRS:
@@ -311,34 +284,24 @@ def simulate(simulator: str, scenario: Scenario, params: ControllerParams, run: 
              on_scene=None, specs: Sequence[VehicleSpec] | None = None) -> tuple[RunResult, str | None]:
     """One simulator's run of `scenario`: (result, error), error being why a physics run stopped early
     (PhysicsDiverged; the result is then the part before it) or None. A top-level function, so that an
-    Executor can run it in another process (`compare` for the arguments)."""
+    Executor can run it in another process (`compare` for the arguments; on_scene is called with a physical
+    simulator before it runs)."""
     pj_kernels.install()  # also in a worker process
-    if simulator == "twin":
-        return Twin(scenario, params, run, controller=controller).run(context_hav=context_hav, on_step=on_step), None
-    if simulator == "actuated":
-        return actuated_twin(scenario, params, run, physics, controller=controller).run(
-            context_hav=context_hav, on_step=on_step), None
     try:
-        scene = PhysicsScene(scenario, params, run, physics, specs=specs, controller=controller)
-        if on_scene is not None:
-            on_scene(scene)
-        return scene.run(context_hav=context_hav, on_step=on_step), None
+        built = registry.build(simulator, scenario, params, run, physics, controller=controller, specs=specs)
+        if on_scene is not None and registry.simulator(simulator).physical:
+            on_scene(built)
+        return built.run(context_hav=context_hav, on_step=on_step), None
     except PhysicsDiverged as diverged:
         return diverged.partial, str(diverged)
 
 
-def _check_simulators(simulators: Sequence[str]) -> None:
-    unknown = [s for s in simulators if s not in SIMULATORS]
-    if unknown or len(set(simulators)) < 2:
-        raise ValueError(f"simulators must name at least two of {list(SIMULATORS)}; got {list(simulators)}")
-
-
 def _comparison(scenario: Scenario, params: ControllerParams, physics: PhysicsParams,
                 finished: dict[str, tuple[RunResult, str | None]], controller: ControllerSpec | None) -> Comparison:
-    """The Comparison of finished runs {simulator: (result, error)}, in SIMULATORS order."""
-    runs = {name: finished[name][0] for name in SIMULATORS if name in finished}
+    """The Comparison of finished runs {simulator: (result, error)}, in the registry's order."""
+    runs = {name: finished[name][0] for name in registry.NAMES if name in finished}
     errors = {name: finished[name][1] for name in runs if finished[name][1] is not None}
-    outcomes = {name: ("error" if name in errors else result.outcome) for name, result in runs.items()}
+    outcomes = {name: (Outcome.DIVERGED if name in errors else result.outcome) for name, result in runs.items()}
     per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes)
     settings = {"acceleration": physics.acceleration, "steering_rate": physics.steering_rate,
                 "timestep": physics.timestep, "controller": "PreventJack" if controller is None else controller.path}
@@ -347,13 +310,13 @@ def _comparison(scenario: Scenario, params: ControllerParams, physics: PhysicsPa
 
 def compare(scenario: Scenario, params: ControllerParams | None = None, run: RunParams | None = None,
             physics: PhysicsParams | None = None, context_hav: int | None = 0, twin: RunResult | None = None,
-            on_step=None, simulators: Sequence[str] = SIMULATORS, progress=None,
+            on_step=None, simulators: Sequence[str] = registry.NAMES, progress=None,
             controller: ControllerSpec | None = None, on_scene=None,
             specs: Sequence[VehicleSpec] | None = None, executor: Executor | None = None) -> Comparison:
     """Run `scenario` in the named simulators and measure every pair of them.
 
     twin: a finished ideal-twin run to reuse (the sweep runs the twin once). A physics run that blows up is
-    compared up to where it stopped; `errors["physics"]` says why and its outcome is "error".
+    compared up to where it stopped; `errors["physics"]` says why and its outcome is diverged.
     on_step(simulator, k, decision): called after every control step's decision; progress(simulator): a
     context manager that yields such a callback for one simulator's run (the CLI's progress bars).
     The compiled kernels are installed first (`pj_kernels.install()`; PJ_KERNELS picks the path).
@@ -362,7 +325,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
     on_scene(scene): called with the `PhysicsScene` before it runs (a video attaches to its model and data).
     specs: the physical vehicles of the physics run, one per HAV (default: each HAV's preset). Both twins keep
     the HAVs' presets (their identified actuators and limits): a spec that differs from its preset is a real
-    vehicle that differs from the nominal one the kinematic side assumes (the validity map, issue 14).
+    vehicle that differs from the nominal one the kinematic side assumes (the validity map).
     executor: where the simulators run (`compare_settings`): None = one after the other in this process;
     a process pool runs them side by side (the same results bit for bit; on_step, progress and on_scene
     need None).
@@ -375,7 +338,7 @@ def compare(scenario: Scenario, params: ControllerParams | None = None, run: Run
 
 def compare_settings(scenario: Scenario, params: ControllerParams | None, run: RunParams | None,
                      settings: Sequence[PhysicsParams], *, context_hav: int | None = 0,
-                     twin: RunResult | None = None, on_step=None, simulators: Sequence[str] = SIMULATORS,
+                     twin: RunResult | None = None, on_step=None, simulators: Sequence[str] = registry.NAMES,
                      progress=None, controller: ControllerSpec | None = None, on_scene=None,
                      specs: Sequence[VehicleSpec] | None = None,
                      executor: Executor | None = None) -> Iterator[Comparison]:
@@ -386,7 +349,7 @@ def compare_settings(scenario: Scenario, params: ControllerParams | None, run: R
     and each Comparison is measured here once its runs are back; runs, outcomes and measures are those of
     the serial loop (executor None) bit for bit.
     """
-    _check_simulators(simulators)
+    registry.check_names(simulators, "compare: simulators", at_least=2)
     if executor is not None and (on_step is not None or progress is not None or on_scene is not None):
         raise ValueError("compare: on_step, progress and on_scene need executor=None (the runs go to other "
                          "processes)")
@@ -394,8 +357,10 @@ def compare_settings(scenario: Scenario, params: ControllerParams | None, run: R
     settings = list(settings)
     if not settings:
         raise ValueError("compare_settings needs at least one PhysicsParams; got none")
+    for physics in settings:  # clocks that do not fit are refused before any simulator runs
+        Clocks(params.dt, physics.timestep, physics.sample_rate)
     jobs = [("twin", 0)] if "twin" in simulators and twin is None else []
-    jobs += [(name, k) for k in range(len(settings)) for name in SIMULATORS
+    jobs += [(name, k) for k in range(len(settings)) for name in registry.NAMES
              if name in simulators and name != "twin"]
 
     def serial(name: str, k: int) -> tuple[RunResult, str | None]:
@@ -418,7 +383,7 @@ def compare_settings(scenario: Scenario, params: ControllerParams | None, run: R
 
     twin_run = (twin, None) if twin is not None else result(("twin", 0)) if ("twin", 0) in jobs else None
     for k, physics in enumerate(settings):
-        finished = {name: result((name, k)) for name in SIMULATORS if name != "twin" and (name, k) in jobs}
+        finished = {name: result((name, k)) for name in registry.NAMES if name != "twin" and (name, k) in jobs}
         if twin_run is not None:
             finished["twin"] = twin_run
         yield _comparison(scenario, params, physics, finished, controller)

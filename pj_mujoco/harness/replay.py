@@ -1,4 +1,4 @@
-"""The physics scene's decisions replayed open loop through the two kinematic twins (SPEC 7: "judge same
+"""The physics scene's decisions replayed open loop through the two kinematic twins ("judge same
 physics open loop on replayed commands").
 
 Closed loop, the simulators drift apart chaotically; open loop they answer how well each kinematic model

@@ -1,4 +1,4 @@
-"""The servo lags of a generated vehicle, identified from its MuJoCo step responses (SPEC 7: the actuated twin).
+"""The servo lags of a generated vehicle, identified from its MuJoCo step responses (for the actuated twin).
 
 The actuated twin (`pj_core.actuated_twin`) drives the kinematic model through `pj_core.actuation`: the
 scene's command shaper, then a first-order lag with dead time per servo. The shaper's limits are the

@@ -1,4 +1,4 @@
-"""Low-speed swept path of a baggage train on a 12.5 m-radius 90° turn: physics against the kinematic model (issue 14).
+"""Low-speed swept path of a baggage train on a 12.5 m-radius 90° turn: physics against the kinematic model.
 
 The vehicle-dynamics field rates an articulated vehicle's low-speed turning by the paths its parts sweep when
 the steer axle follows a 12.5 m-radius circle through 90° (the SAE J695 / Australian PBS low-speed turn):

@@ -1,4 +1,4 @@
-"""Each vehicle's physical limits as the physical controller assumes them (issue 9; `pj_core.params.VehicleLimits`).
+"""Each vehicle's physical limits as the physical controller assumes them (`pj_core.params.VehicleLimits`).
 
 The physical controller (`--params physical`) checks every action as the escape it leaves: the speed held
 for a latency, then braking at a deceleration, the steering ramping at a rate. In the physics scene and

@@ -50,7 +50,7 @@ controller-side limits (acceleration ramp, steering rate) are in `pj_mujoco.mode
 Modelling choices (measured, see docs/physics_model.md and benchmarks/bench_physics.py):
 - Wheels collide as spheres (sphere-plane contact, one point under the wheel centre) and look like
   cylinders. Steering a sphere about the vertical through its centre scrubs nothing; a cylinder
-  collision wheel scrubs, slips 3-5 % and costs 4-7 solver iterations (SPEC 9).
+  collision wheel scrubs, slips 3-5 % and costs 4-7 solver iterations (docs/physics_model.md).
   `VehicleSpec.wheel_shape` = "cylinder" or "ellipsoid" makes those collision geoms instead (the validity map;
   tests/test_wheel_shapes.py pins what each does open loop).
 - Contact filtering: wheels have contype 1 / conaffinity 0 and the ground contype 0 / conaffinity 1, so
@@ -698,7 +698,7 @@ def add_actuators(*, model: mujoco.MjSpec, classes: dict[str, mujoco.MjsDefault]
     kp = _knuckle_inertia_about_z(t) * limits.steering_bandwidth ** 2
     for side, joint in zip(("left", "right"), tractor.front.steer_joints, strict=True):
         servo = model.add_actuator(name=names.steer(side), target=joint)
-        # pid with slewmax needs the position-only input signature (SPEC 9). The hardware rate limit is
+        # pid with slewmax needs the position-only input signature (docs/physics_model.md). The hardware rate limit is
         # the steering rate times the inner wheel's Ackermann ratio, with 10 % headroom, so that it
         # never bites into a φ ramp that the CommandShaper already limited.
         servo.set_to_pid(kp=kp, dampratio=1.0, slewmax=1.1 * ratio * limits.steering_rate,

@@ -1,4 +1,4 @@
-"""Physical specification of an airport baggage tractor towing baggage carts (SPEC 6, paper 5.3).
+"""Physical specification of an airport baggage tractor towing baggage carts (paper 5.3).
 
 Everything is in SI units (m, kg, s, N, rad). The specs are frozen dataclasses checked when built: an
 impossible number (a negative length, a zero mass, a steering range at or above 90°) raises a
@@ -12,7 +12,7 @@ The physical vehicle, front to back:
               body:    turntable / dolly axle --wheelbase-- fixed rear axle
               rear hitch: `hitch_offset` behind the cart's rear axle, where cart k+1's drawbar hooks on
 
-Mapping onto pj_core's kinematic HAV (SPEC 3 and 6): the tractor is the truck (l0 = wheelbase); every
+Mapping onto pj_core's kinematic HAV (paper 3 and 5.3): the tractor is the truck (l0 = wheelbase); every
 cart is two kinematic trailers, the drawbar (hitch -> dolly axle, a passive yaw joint at the hitch) and
 the body (dolly axle -> rear axle, a passive yaw joint at the turntable). So n carts = 2n trailers and
 
@@ -31,7 +31,7 @@ electric baggage tractors (TUG/Textron MA-series, TLD JET, Charlatte T-series cl
 wheelbase, 8-10 in wheels, governed to 15-25 km/h) and covered baggage carts of the IATA AHM 970/971
 class (bed about 3 m x 1.5 m, tare 500-750 kg, payload up to about 2 t, 8 in wheels, front axle on a
 turntable steered by the drawbar). Numbers marked ASSUMPTION are chosen within those ranges, not taken
-from a data sheet; the SPEC's guide values (wheelbase 1.5-2 m, cart body 2-3 m, drawbar 1-1.5 m) hold.
+from a data sheet; the usual ranges (wheelbase 1.5-2 m, cart body 2-3 m, drawbar 1-1.5 m) hold.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ import math
 from dataclasses import dataclass, field
 
 from pj_core.checks import is_finite_number as _finite_number
+from pj_core.checks import is_integer
 from pj_core.checks import require as _require
 from pj_core.checks import require_non_negative as _non_negative
 from pj_core.checks import require_positive as _positive
@@ -76,7 +77,7 @@ class TractorSpec:
     steering_range  φ_max   [rad]   largest bicycle-model steering angle, < π/2
     """
 
-    # ASSUMPTION: 1.8 m, middle of the SPEC's 1.5-2 m and of compact 4-wheel baggage tractors.
+    # ASSUMPTION: 1.8 m, middle of the usual 1.5-2 m of compact 4-wheel baggage tractors.
     wheelbase: float = 1.8
     # ASSUMPTION: 1.15 m track for a tractor about 1.4 m wide.
     track: float = 1.15
@@ -97,9 +98,9 @@ class TractorSpec:
     body_size: tuple[float, float, float] = (2.9, 1.4, 1.3)
     body_rear: float = 0.55
     # The real tow hook sits about 0.5 m behind the rear axle; the preset uses 0 so that the physical
-    # and kinematic models describe the same vehicle (SPEC 6). Set it to study off-axle hitching.
+    # and kinematic models describe the same vehicle. Set it to study off-axle hitching.
     hitch_offset: float = 0.0
-    # The paper's φ_max = 50° (SPEC 4); the inner Ackermann wheel then turns about 62°.
+    # The paper's φ_max = 50°; the inner Ackermann wheel then turns about 62°.
     steering_range: float = math.radians(50.0)
 
     def __post_init__(self) -> None:
@@ -147,9 +148,9 @@ class CartSpec:
     joint_armature     -         [kg·m²]   armature of hitch and turntable (numerical stability)
     """
 
-    # ASSUMPTION: 1.3 m from eye to dolly axle (SPEC: 1-1.5 m).
+    # ASSUMPTION: 1.3 m from eye to dolly axle (a drawbar is 1-1.5 m).
     drawbar_length: float = 1.3
-    # ASSUMPTION: 2.4 m axle to axle under a 3 m bed (SPEC: 2-3 m).
+    # ASSUMPTION: 2.4 m axle to axle under a 3 m bed (a cart body is 2-3 m).
     wheelbase: float = 2.4
     # ASSUMPTION: 1.2 m track under a 1.5 m wide bed.
     track: float = 1.2
@@ -387,12 +388,12 @@ class VehicleSpec:
         )
 
     def without_brakes(self) -> VehicleSpec:
-        """A copy without service brakes: the drive servo is the only brake (the model before issue 9)."""
+        """A copy without service brakes: the drive servo is the only brake."""
         return dataclasses.replace(self, brakes=None)
 
     def with_carts(self, n: int) -> VehicleSpec:
         """A copy with n carts like the first."""
-        _require(isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= MAX_CARTS, "VehicleSpec", "carts", n,
+        _require(is_integer(n) and 1 <= n <= MAX_CARTS, "VehicleSpec", "carts", n,
                  f"an integer number of carts in 1..{MAX_CARTS}")
         return dataclasses.replace(self, carts=(self.carts[0],) * n)
 
@@ -402,7 +403,7 @@ PRESETS: dict[str, VehicleSpec] = {
     # with 4 carts (8 kinematic trailers). Both with on-axle hitches, see TractorSpec.hitch_offset.
     "baggage-2cart": VehicleSpec(carts=(CartSpec(),) * 2),
     "baggage-4cart": VehicleSpec(carts=(CartSpec(),) * 4),
-    # The same tractor and carts with 1 and 3 carts, for the validation study's fleets of 1-4 carts (issue 14).
+    # The same tractor and carts with 1 and 3 carts, for the validation study's fleets of 1-4 carts.
     "baggage-1cart": VehicleSpec(carts=(CartSpec(),) * 1),
     "baggage-3cart": VehicleSpec(carts=(CartSpec(),) * 3),
 }

@@ -1,18 +1,21 @@
-"""The physics scene: a scenario's fleet in MuJoCo, driven by the same Prevent-Jack controller (SPEC 6).
+"""The physics scene: a scenario's fleet in MuJoCo, driven by the same Prevent-Jack controller.
 
-Three clocks, as on a real vehicle:
+It runs on the three clocks of `pj_core.clocks.Clocks`, as on a real vehicle:
 
-    physics      every `timestep` (10 ms by default)  mj_step; the command shaper ramps v and φ toward the
-                                                      controller's reference (acceleration, steering rate)
+    physics      every `timestep` (10 ms by default)  a physics step; the command shaper ramps v and φ toward
+                                                      the controller's reference (acceleration, steering rate)
     sensing      50 Hz                                ground truth sampled: rear axles (midpoints of the wheel
                                                       centres, sites v{i}/axle1) and segment headings
-    control      20 Hz (Δt of the controller)         PreventJack decides from the latest 50 Hz sample
+    control      20 Hz (Δt of the controller)         the controller decides from the latest 50 Hz sample
+
+What it steps is a `PhysicsBackend` (`pj_mujoco.sim.backend`): the whole fleet in one model (`FleetBackend`),
+or one model per vehicle on `mujoco.batch` (`SplitBackend`, PhysicsParams.split_vehicles).
 
 The run is judged by the twin's `RunMonitor` on the true state at every control step, so both simulators
 produce the same summary and trace. Headings are unwrapped over time (MuJoCo gives them in (−π, π]) so
 that the physics trace has continuous headings like the twin's.
 
-Every physics step the brake controller (`braking.brake_pedal`) sets the service-brake pedal from the excess
+Every physics step the brake controller (`pj_mujoco.sim.brakes`) sets the service-brake pedal from the excess
 of each tractor's rim speed over its shaped speed command: the drive servo brakes first, the service brakes
 take what it cannot (a ramp the drive follows never touches them).
 
@@ -36,18 +39,18 @@ import mujoco
 import numpy as np
 
 from pj_core.actuation import CommandShaper
+from pj_core.clocks import Clocks
 from pj_core.params import ControllerParams, JackknifeParams
 from pj_core.protocol import Controller, ControllerSpec, build_controller, context_of, drive
 from pj_core.run import FleetState, RunMonitor, RunParams, RunResult
 from pj_core.scenario import Scenario
 from pj_core.vehicle import wrap_angle
 from pj_mujoco.model.limits import fleet_limits
-from pj_mujoco.model.mjcf import fleet_spec
 from pj_mujoco.model.vehicle_spec import DEFAULT_PRESET, VehicleSpec, joint_stops, kinematic_lengths, preset
 from pj_mujoco.params import PhysicsParams
-from pj_mujoco.sim.brakes import brake_pedal, saturation_excess
-from pj_mujoco.sim.split import SplitFleet
-from pj_mujoco.sim.state import FleetIndex, fleet_handles
+from pj_mujoco.sim.backend import FleetBackend, PhysicsBackend
+from pj_mujoco.sim.brakes import saturation_excess
+from pj_mujoco.sim.split import SplitBackend
 
 
 class PhysicsDiverged(RuntimeError):
@@ -152,37 +155,38 @@ class PhysicsScene:
         self.physics = physics or PhysicsParams()
         self.specs = list(specs) if specs is not None else vehicle_specs(scenario)
         self.exemptions = check_consistency(self.params, self.specs)
-        dt, timestep = self.params.dt, self.physics.timestep
-        self.substeps = round(dt / timestep)
-        self.sample_every = round(1.0 / (self.physics.sample_rate * timestep))
-        if abs(self.substeps * timestep - dt) > 1e-9 or self.sample_every < 1:
-            raise ValueError(f"PhysicsParams.timestep {timestep!r} s must divide the control step {dt} s and "
-                             f"the sampling period {1 / self.physics.sample_rate} s")
+        self.clocks = Clocks(self.params.dt, self.physics.timestep, self.physics.sample_rate)
         goals = [hav.goals[0] for hav in scenario.havs]
         starts = [hav.start for hav in scenario.havs]
         # The brake controller's constants per vehicle; a vehicle without service brakes ignores its pedal.
         self.brake_saturation = np.array([saturation_excess(spec) for spec in self.specs])
         self.brake_span = np.array([spec.brakes.full_pedal_excess if spec.brakes else 1.0 for spec in self.specs])
-        self.split: SplitFleet | None = None
-        if self.physics.split_vehicles:
-            # One model per vehicle (pj_mujoco.sim.split); no fleet model is built.
-            self.split = SplitFleet(self.specs, starts, goals, timestep=timestep, threads=self.physics.threads,
-                                    brake_saturation=self.brake_saturation, brake_span=self.brake_span,
-                                    name=scenario.name or "scene")
-            self.spec = self.model = self.data = self.handles = self.index = None
-            self.segment_slots = self.split.segment_slots
-        else:
-            self.spec = fleet_spec(self.specs, starts, goals, timestep=timestep, name=scenario.name or "scene")
-            self.model = self.spec.compile()
-            self.data = mujoco.MjData(self.model)
-            self.handles = fleet_handles(self.model)
-            self.index = FleetIndex.of(self.handles)
-            self.segment_slots = self.index.segment_slots
+        brakes = {"timestep": self.physics.timestep, "brake_saturation": self.brake_saturation,
+                  "brake_span": self.brake_span, "name": scenario.name or "scene"}
+        self.backend: PhysicsBackend = (SplitBackend(self.specs, starts, goals, threads=self.physics.threads, **brakes)
+                                        if self.physics.split_vehicles else
+                                        FleetBackend(self.specs, starts, goals, **brakes))
         # The physical controller assumes each vehicle's own braking and steering (pj_mujoco.model.limits).
         presets = [hav.preset or DEFAULT_PRESET for hav in scenario.havs]
         self.controller = build_controller(controller, context_of(
             [hav.geometry for hav in scenario.havs], scenario.world, self.params,
             fleet_limits(presets, self.params, self.physics)))
+
+    @property
+    def model(self) -> mujoco.MjModel:
+        """The fleet's MjModel (a video or viewer films it); the split backend has one per vehicle instead."""
+        return self._fleet_backend().model
+
+    @property
+    def data(self) -> mujoco.MjData:
+        """The fleet's MjData (the fleet backend's; see `model`)."""
+        return self._fleet_backend().data
+
+    def _fleet_backend(self) -> FleetBackend:
+        if not isinstance(self.backend, FleetBackend):
+            raise ValueError("the split physics model (PhysicsParams.split_vehicles) has one MuJoCo model per "
+                             "vehicle, not one of the fleet: film or view the fleet model (split_vehicles=False)")
+        return self.backend
 
     def _shaper(self) -> CommandShaper:
         """The fleet's command shaper; PhysicsParams' acceleration, deceleration and steering rate override the
@@ -192,37 +196,13 @@ class PhysicsScene:
                              deceleration=self.physics.deceleration or None,
                              steering_rate=self.physics.steering_rate or None)
 
-    def _sense(self, state: FleetState) -> None:
-        """Overwrite `state` with the ground truth now; headings unwrapped against the previous reading.
-
-        mj_step leaves xmat and site_xpos at the kinematics of the step's start, one timestep behind qpos:
-        mj_kinematics brings them to now (without it the articulation lags the hinge angles by ~0.3° in a turn).
-        """
-        if self.split is not None:
-            self._place(state, self.split.rear_axles(), self.split.yaws())
-            return
-        mujoco.mj_kinematics(self.model, self.data)
-        self._place(state, self.index.rear_axles(self.data), self.index.yaws(self.data))
-
-    def _place(self, state: FleetState, rear_axles: np.ndarray, yaws: np.ndarray) -> None:
-        """Write a reading (rear axles (H, 2), segment yaws (S,)) into `state`, headings unwrapped."""
-        state.rear_axle = rear_axles
-        slots = self.segment_slots
+    def _place(self, state: FleetState, reading: tuple[np.ndarray, np.ndarray]) -> None:
+        """Write a backend's reading (rear axles (H, 2), segment yaws (S,)) into `state`, headings unwrapped
+        against the previous reading (MuJoCo gives them in (−π, π])."""
+        state.rear_axle, yaws = reading
+        slots = self.backend.segment_slots
         previous = state.headings[slots]
         state.headings[slots] = previous + wrap_angle(yaws - previous)
-
-    def _check(self, step: int) -> str | None:
-        """What went wrong in the physics, if anything (NaN state or a MuJoCo warning)."""
-        if self.split is not None:
-            return self.split.problem()
-        data = self.data
-        if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
-            return "NaN or inf in the MuJoCo state (qpos/qvel)"
-        fired = np.flatnonzero(data.warning.number)
-        if len(fired):
-            warning = data.warning[int(fired[0])]
-            return f"MuJoCo warning {mujoco.mjtWarning(int(fired[0])).name} (info {warning.lastinfo})"
-        return None
 
     def run(self, record_trace: bool = True, context_hav: int | None = None, on_step=None) -> RunResult:
         """Simulate until success, deadlock or the step cap; raises PhysicsDiverged if the model blows up."""
@@ -247,13 +227,13 @@ class PhysicsScene:
             started = time.perf_counter()
             physics_steps = self._control_step(decision.speed, decision.steering, shaper, sensed, physics_steps)
             self.timing["physics_s"] += time.perf_counter() - started
-            problem = self._check(step)
+            problem = self.backend.problem()
             if problem is not None:
                 partial = monitor.result(truth, self.controller, extra={"simulator": "physics",
                                                                         "error": problem})
                 raise PhysicsDiverged(f"physics diverged in control step {step} (t = {step * self.params.dt:.2f} s):"
                                       f" {problem}", partial)
-            self._sense(truth)
+            self._place(truth, self.backend.read())
             driven = np.hypot(*(truth.rear_axle - before).T)
             if monitor.judge(step + 1, truth, decision, driven) is not None:
                 break
@@ -262,38 +242,21 @@ class PhysicsScene:
 
     def _start(self) -> tuple[FleetState, FleetState, CommandShaper]:
         """Reset the physics to the scenario's start; (truth, sensed, shaper) for a run."""
-        if self.split is not None:
-            self.split.reset()
-        else:
-            mujoco.mj_resetData(self.model, self.data)
-            mujoco.mj_forward(self.model, self.data)
+        self.backend.reset()
         truth, sensed = FleetState(self.scenario), FleetState(self.scenario)
-        self._sense(truth)
-        self._sense(sensed)
+        self._place(truth, self.backend.read())
+        self._place(sensed, self.backend.read())
         return truth, sensed, self._shaper()
 
     def _control_step(self, speed, steering, shaper: CommandShaper, sensed: FleetState, physics_steps: int) -> int:
         """Hold the decision (v_ref, φ_ref) (H,) for one control step of `substeps` physics steps: the shaper
-        ramps the commands every physics step, the brake controller sets the pedal, `sensed` takes the 50 Hz
-        samples. Returns the physics step count after it."""
-        timestep = self.physics.timestep
-        if self.split is not None:
-            speeds, steerings = shaper.ramp(speed, steering, timestep, self.substeps)
-            samples = [j for j in range(1, self.substeps + 1) if (physics_steps + j) % self.sample_every == 0]
-            readings = self.split.advance(speeds, steerings, samples)
-            for rear_axles, yaws in readings:
-                self._place(sensed, rear_axles, yaws)
-            return physics_steps + self.substeps
-        model, data = self.model, self.data
-        for _ in range(self.substeps):
-            shaped_speed, shaped_steering = shaper.step(speed, steering, timestep)
-            pedal = brake_pedal(self.index.rim_speeds(data), shaped_speed, self.brake_saturation, self.brake_span)
-            self.index.write(data, shaped_speed, shaped_steering, pedal)
-            mujoco.mj_step(model, data)
-            physics_steps += 1
-            if physics_steps % self.sample_every == 0:
-                self._sense(sensed)
-        return physics_steps
+        ramps the commands every physics step, the backend steps them with the brake controller on the pedal,
+        `sensed` takes the 50 Hz samples. Returns the physics step count after it."""
+        clocks = self.clocks
+        speeds, steerings = shaper.ramp(speed, steering, clocks.physics_step, clocks.substeps)
+        for reading in self.backend.advance(speeds, steerings, clocks.samples(physics_steps)):
+            self._place(sensed, reading)
+        return physics_steps + clocks.substeps
 
     def replay(self, speeds, steerings) -> np.ndarray:
         """Open loop: drive the fleet through K recorded decisions (K, H) (v_ref, φ_ref), each held one control
@@ -304,11 +267,11 @@ class PhysicsScene:
         rear_axles, physics_steps = [truth.rear_axle.copy()], 0
         for step, (speed, steering) in enumerate(zip(np.asarray(speeds), np.asarray(steerings), strict=True)):
             physics_steps = self._control_step(speed, steering, shaper, sensed, physics_steps)
-            problem = self._check(step)
+            problem = self.backend.problem()
             if problem is not None:
                 monitor = RunMonitor(self.scenario, self.params, self.run_params, False, None)
                 raise PhysicsDiverged(f"replay diverged in control step {step}: {problem}",
                                       monitor.result(truth, self.controller, extra={"simulator": "physics"}))
-            self._sense(truth)
+            self._place(truth, self.backend.read())
             rear_axles.append(truth.rear_axle.copy())
         return np.array(rear_axles)

@@ -1,4 +1,5 @@
-"""The fleet as one MuJoCo model per vehicle, stepped in C on a thread pool (`mujoco.batch`), issue 11.
+"""The fleet as one MuJoCo model per vehicle, stepped in C on a thread pool (`mujoco.batch`): `SplitBackend`,
+the physics scene's opt-in backend (`pj_mujoco.sim.backend`).
 
 The vehicles of a scene never touch each other (wheels touch only the ground), so each one can be its own
 MjModel: the same `fleet_spec` with one vehicle (named v0/, its goal marker included), on its own ground
@@ -32,7 +33,7 @@ vehicle's own model solves it whole (one vehicle, island discovery off), but eac
 MuJoCo's own Jacobian choice for its size (mjJAC_AUTO: dense below 60 dofs, where the fleet model is
 sparse), its sums run over other sizes and its iteration counts can differ by one in a step. The
 constraint forces differ by ~1e-8 N from the first step, positions by ~1e-14 m; closed loop that grows
-chaotically (docs/physics_model.md, issue 11). Open loop (replayed commands) the split model follows
+chaotically (docs/physics_model.md). Open loop (replayed commands) the split model follows
 the fleet model within 1 mm wherever the fleet model is itself reproducible to that (tests/test_split.py,
 benchmarks/bench_split.py). The dense Jacobian costs a 4-cart vehicle ~26 % less CPU per step than the sparse
 one (benchmarks/bench_split_parts.py).
@@ -100,8 +101,8 @@ class _Group:
         return xmat, site_xpos
 
 
-class SplitFleet:
-    """The fleet, one MjModel per vehicle, stepped by `mujoco.batch` (module docstring).
+class SplitBackend:
+    """The fleet, one MjModel per vehicle, stepped by `mujoco.batch` (module docstring); a `PhysicsBackend`.
 
     specs, poses, goals: as `mjcf.fleet_spec`; threads: the batch's threads (each batch uses them all);
     brake_saturation, brake_span: (H,) the brake controller's e_sat and Δv_b per vehicle.
@@ -161,13 +162,10 @@ class SplitFleet:
         for group in self.groups:
             self._store(group, *group.read(), self._axles, self._yaws)
 
-    def rear_axles(self) -> np.ndarray:
-        """(H, 2) rear axles [m] at the current state."""
-        return self._axles.copy()
-
-    def yaws(self) -> np.ndarray:
-        """(S,) segment headings in (−π, π] [rad] at the current state, in `FleetIndex.segment_slots` order."""
-        return self._yaws.copy()
+    def read(self) -> tuple[np.ndarray, np.ndarray]:
+        """(rear axles (H, 2) [m], segment yaws (S,) in (−π, π] [rad]) at the current state, in
+        `FleetIndex.segment_slots` order."""
+        return self._axles.copy(), self._yaws.copy()
 
     def _controls(self, group: _Group, speeds, steerings, pedals) -> np.ndarray:
         """(n, K, nu) controls of `group` for (K, H) speed and steering commands and (K, H) pedals."""
@@ -186,7 +184,7 @@ class SplitFleet:
         """Step every vehicle through the (K, H) shaped commands, one row per physics substep.
 
         samples: substep counts j in 1..K after which the state is sampled. Returns [(rear axles (H, 2),
-        segment yaws (S,)) for each j in samples]; afterwards `rear_axles()` / `yaws()` give the end state.
+        segment yaws (S,)) for each j in samples]; afterwards `read()` gives the end state.
         """
         K = len(speeds)
         sampled = [(np.zeros((self.n, 2)), np.zeros(self.n_segments)) for _ in samples]

@@ -1,4 +1,4 @@
-"""Read a vehicle's kinematic state from MjData, and write its commands (SPEC 6: ground truth at 50 Hz).
+"""Read a vehicle's kinematic state from MjData, and write its commands (ground truth at 50 Hz).
 
 Everything is found by name (`pj_mujoco.model.mjcf.VehicleNames`), nothing by geometry guesswork:
 
@@ -12,7 +12,7 @@ Everything is found by name (`pj_mujoco.model.mjcf.VehicleNames`), nothing by ge
 
 A segment's heading is the yaw of its body's x axis, atan2(R[1,0], R[0,0]) of the body's world rotation:
 the body x axis of a drawbar points from its dolly axle to its hitch and that of a cart body from its rear
-axle to its turntable, which is Θj of the kinematic model (SPEC 3). The hitch's small pitch does not change
+axle to its turntable, which is Θj of the kinematic model (paper 3, eq. 1-2). The hitch's small pitch does not change
 the yaw.
 """
 
@@ -102,7 +102,7 @@ def fleet_handles(model: mujoco.MjModel) -> list[VehicleHandles]:
 
 @dataclass(frozen=True)
 class KinematicState:
-    """One vehicle's state in pj_core's terms (SPEC 3).
+    """One vehicle's state in pj_core's terms (paper 3, eq. 1-2).
 
     rear_axle  (2,)      (x1, y1) [m]
     headings   (N+1,)    Θ0..ΘN [rad], each in (−π, π]

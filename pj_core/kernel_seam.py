@@ -1,4 +1,4 @@
-"""The seam where compiled kernels plug into pj_core, which stays numpy / scipy only (SPEC 2).
+"""The seam where compiled kernels plug into pj_core, which stays numpy / scipy only (ARCHITECTURE.md).
 
 pj_core's numpy code is the reference. A faster implementation of the same arithmetic, bit for bit, may install
 itself here: the package `pj_kernels` (numba; ARCHITECTURE.md) does with `pj_kernels.install()`, which the `pj`
