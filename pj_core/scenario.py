@@ -18,6 +18,7 @@ This module is the data; `pj_core.scenario_random` draws random scenarios (paper
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -179,6 +180,32 @@ class Scenario:
 
 
 # --- helpers: poses -------------------------------------------------------------------------------
+
+
+def perturb_start(scenario: Scenario, distance: float, rng: np.random.Generator, hav: int = 0,
+                  tries: int = 16) -> Scenario:
+    """The scenario with HAV `hav`'s start moved by `distance` [m] in a direction θ drawn uniformly in [−π, π)
+    from `rng`, its heading and everything else unchanged (the chaos ceiling's perturbation: how often a
+    simulator agrees with itself when a start moves by about a model's error). A direction that would make the
+    starts overlap is drawn again (up to `tries` times; then ValueError). distance 0 gives the same poses bit
+    for bit (x + 0·cos θ = x).
+    """
+    if not (math.isfinite(distance) and distance >= 0):
+        raise ValueError(f"perturb_start distance must be a finite number >= 0 m; got {distance!r}")
+    if not 0 <= hav < scenario.n_havs:
+        raise ValueError(f"perturb_start hav must be in [0, {scenario.n_havs - 1}]; got {hav!r}")
+    x, y, heading = scenario.havs[hav].start
+    for _ in range(tries):
+        theta = float(rng.uniform(-math.pi, math.pi))
+        moved = HAVTask(scenario.havs[hav].geometry, (x + distance * math.cos(theta), y + distance * math.sin(theta),
+                                                      heading), scenario.havs[hav].goals, scenario.havs[hav].name,
+                        scenario.havs[hav].preset)
+        try:
+            return dataclasses.replace(scenario, havs=(*scenario.havs[:hav], moved, *scenario.havs[hav + 1:]))
+        except ValueError:  # the moved start overlaps another: another direction
+            continue
+    raise ValueError(f"perturb_start: no direction within {tries} tries moves havs[{hav}] by {distance} m without "
+                     "an overlap")
 
 
 def _as_pose(pose: Any, where: str) -> Pose:

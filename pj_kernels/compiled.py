@@ -25,6 +25,14 @@ import numpy as np
 from pj_core.params import field_value
 from pj_kernels import kernels
 
+READ_THROUGH_THE_CONTROLLER = ("grid.n_v", "grid.n_phi", "grid.n_v_int", "grid.n_phi_int", "goal.lookahead_factor",
+                               "goal.cross_track_gain", "goal.heading_reference", "straighten.decay",
+                               "collision.sample_step")
+"""The ControllerParams fields the compiled step takes through the controller's own arrays (the action grid, the
+path followers, the straightening weights, the collision samples) or a derived config value, not by field path
+(`kernels.CONFIG_PARAMETERS` has the others). Every field of the paper's controller is in one of the two
+(tests/test_kernels.py): a new behavior's parameter fails that test until the compiled step reads it."""
+
 
 @functools.cache
 def cabs_variant() -> int:

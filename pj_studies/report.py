@@ -66,8 +66,10 @@ class Report:
     """The folder the tables and figures went to."""
 
 
-def write_report(root: str | Path, out: str | Path | None = None, figures: bool = True) -> Report:
-    """Tables and figures of the study in `root`, written to `out` (default DIR/report)."""
+def write_report(root: str | Path, out: str | Path | None = None, figures: bool = True,
+                 margin: float | None = None) -> Report:
+    """Tables and figures of the study in `root`, written to `out` (default DIR/report); margin: the equivalence
+    margin of a validation study's transfer verdicts (a share, default `pj_studies.verdicts.MARGIN`)."""
     data = load_study(root)
     out = Path(out) if out is not None else data.root / "report"
     try:
@@ -86,7 +88,7 @@ def write_report(root: str | Path, out: str | Path | None = None, figures: bool 
     if data.study in validation.STUDIES:
         from pj_studies.validation_report import write_validation_report
 
-        report = write_validation_report(data, out, figures=figures)
+        report = write_validation_report(data, out, figures=figures, margin=margin)
         text = "\n".join(header) + "\n" + report.text
         text += "\n\nWritten: " + ", ".join(str(f.relative_to(out)) for f in report.files) + f" in {out}"
         return Report(text, report.files, report.events, out)

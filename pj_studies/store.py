@@ -89,12 +89,15 @@ class BadPart:
 class StudyStore:
     """Reads and writes one study folder."""
 
-    def __init__(self, root: str | Path, schema: pa.Schema | None = None, outcomes: tuple[str, ...] = OUTCOMES):
+    def __init__(self, root: str | Path, schema: pa.Schema | None = None, outcomes: tuple[str, ...] = OUTCOMES,
+                 added: frozenset[str] = frozenset()):
         """schema / outcomes: what a part must hold (default `SCHEMA` and `OUTCOMES`; a design that writes other
-        rows, the validation study, names its own: `store_for`)."""
+        rows, the validation study, names its own: `store_for`); added: columns of the schema that parts written
+        before them lack (they read as nulls)."""
         self.root = Path(root)
         self.schema = SCHEMA if schema is None else schema
         self.outcomes = tuple(outcomes)
+        self.added = frozenset(added)
         self.runs_dir = self.root / RUNS
         self.bad_parts: list[BadPart] = []
         """The parts the last scan (`done_ids`, `read_table`, `verify`) found bad and left out."""
@@ -172,7 +175,8 @@ class StudyStore:
             key = (stat.st_size, stat.st_mtime_ns)
             cached = self._checked.get(path)
             if cached is None or cached[0] != key or cached[1] != study:
-                table, reason = _read_part(path, f"{study}/{cell}/{path.stem}", self.schema, self.outcomes)
+                table, reason = _read_part(path, f"{study}/{cell}/{path.stem}", self.schema, self.outcomes,
+                                           self.added)
                 cached = (key, study, table, reason)
                 self._checked[path] = cached
             _, _, table, reason = cached
@@ -184,7 +188,7 @@ class StudyStore:
 
     def check_part(self, path: str | Path, run_id: str) -> str | None:
         """Why the part at `path` cannot count as run `run_id` (None: it can); see the module docstring."""
-        return _read_part(Path(path), run_id, self.schema, self.outcomes)[1]
+        return _read_part(Path(path), run_id, self.schema, self.outcomes, self.added)[1]
 
     def done_ids(self, study: str, *, include_errors: bool = True) -> set[str]:
         """Run ids with a good part on disk (with include_errors=False, error parts are left out).
@@ -326,17 +330,23 @@ class StudyStore:
 def store_for(design, root: str | Path) -> StudyStore:
     """The store of `design`'s folder, with the design's row schema and outcomes (`schema`, `outcomes` attributes;
     the twin studies' `SCHEMA` and `OUTCOMES` where it has none)."""
-    return StudyStore(root, getattr(design, "schema", None), getattr(design, "outcomes", OUTCOMES))
+    return StudyStore(root, getattr(design, "schema", None), getattr(design, "outcomes", OUTCOMES),
+                      getattr(design, "added_columns", frozenset()))
 
 
-def _read_part(path: Path, run_id: str, schema: pa.Schema = SCHEMA,
-               outcomes: tuple[str, ...] = OUTCOMES) -> tuple[pa.Table | None, str | None]:
-    """(table, None) if the part at `path` is good for `run_id`, else (None, the reason in a few words)."""
+def _read_part(path: Path, run_id: str, schema: pa.Schema = SCHEMA, outcomes: tuple[str, ...] = OUTCOMES,
+               added: frozenset[str] = frozenset()) -> tuple[pa.Table | None, str | None]:
+    """(table, None) if the part at `path` is good for `run_id`, else (None, the reason in a few words). A part
+    without some of the `added` columns (written before them) gets them as nulls."""
     try:
         table = pq.ParquetFile(path).read()
     except (OSError, pa.ArrowException) as error:
         first = (str(error).strip().splitlines() or [type(error).__name__])[0]
         return None, f"unreadable ({first})"
+    missing = {name for name in schema.names if name not in table.schema.names}
+    if missing and missing <= added and set(table.schema.names) <= set(schema.names):
+        table = pa.table({name: table.column(name) if name in table.schema.names
+                          else pa.nulls(table.num_rows, schema.field(name).type) for name in schema.names})
     if not table.schema.equals(schema, check_metadata=False):
         theirs = {f.name: f.type for f in table.schema}
         differ = [name for name in schema.names if theirs.get(name) != schema.field(name).type]

@@ -31,6 +31,13 @@ the same scenarios (paired). One row per run (`SCHEMA`):
                   {pair}_events_agree (every HAV has the same kinds of safety events with the same others);
                   per HAV {pair}_frechet_hav, {pair}_hausdorff_hav, {pair}_max_error_before_split_hav
     pairs         twin_physics, actuated_physics, twin_actuated
+    the ceiling   with a perturbation ε > 0 (`--perturb`, ValidationStudy.perturbation) every simulator runs the
+                  scenario once more with HAV 0's start moved by ε in a direction drawn from the seed
+                  (`pj_core.scenario.perturb_start`, rng (seed, PERTURBATION_STREAM)): outcome_{sim}_perturbed,
+                  steps_{sim}_perturbed, {sim}_perturbed_{event}_events, and the pair measures of each simulator
+                  against itself from the moved start ({sim}_perturbed_{measure}_median, ..._outcome_agree, ...):
+                  how often a simulator agrees with itself when a start moves by about another's model error,
+                  the ceiling any twin's agreement with physics is read against. Null with ε = 0.
 """
 
 from __future__ import annotations
@@ -41,10 +48,12 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 
 import pj_kernels
 from pj_core.events import SAFETY_EVENTS, Outcome
+from pj_core.scenario import perturb_start
 from pj_mujoco.harness import simulators as registry
 from pj_mujoco.model.vehicle_spec import WHEEL_SHAPES
 from pj_studies.runs import error_row, format_density, make_run_id
@@ -72,12 +81,25 @@ EVENTS = tuple(kind.value for kind in SAFETY_EVENTS)
 VALIDATION_OUTCOMES = (*OUTCOMES, Outcome.DIVERGED.value)
 """What a validation row's `outcome` (the physics run's) may be: the study outcomes and "diverged" (PhysicsDiverged)."""
 
+CEILING_PAIRS = tuple(f"{sim}_perturbed" for sim in SIMULATORS)
+"""Each simulator against itself from a moved start (the chaos ceiling): twin_perturbed, actuated_perturbed,
+physics_perturbed."""
+
+PERTURBATION_STREAM = 1
+"""The second word of the perturbation's rng seed (seed, 1): its direction is drawn apart from the scenario."""
+
+PERTURBED_HAV = 0
+"""Whose start moves: one HAV is enough to start the chaos and the cheapest (HAV 0)."""
+
 MAX_VALIDATION_HAVS = 10
 """Largest N_H of a validation study: the physics runs all HAVs in one MuJoCo model (10 HAVs ~ 10x real time)."""
 
+MAX_PERTURBATION = 1.0
+"""[m] Largest chaos-ceiling perturbation: beyond a metre the moved start is another scenario, not a model error."""
+
 
 def _schema() -> pa.Schema:
-    string, integer, real, flag = pa.string(), pa.int64(), pa.float64(), pa.bool_()
+    string, integer, real = pa.string(), pa.int64(), pa.float64()
     fields = [("run_id", string), ("study", string), ("cell", string), ("n_havs", integer), ("density", real),
               ("parameter", string), ("value", real), ("value_label", string), ("seed", integer),
               ("max_steps", integer), ("preset", string), ("vehicle_presets", pa.list_(string)),
@@ -89,16 +111,29 @@ def _schema() -> pa.Schema:
         fields += [(f"{sim}_wall_time_s", real), (f"{sim}_reached", pa.list_(integer)),
                    (f"{sim}_max_lateral_acceleration", real)]
     for pair in PAIRS:
-        for measure in MEASURES:
-            fields += [(f"{pair}_{measure}_median", real), (f"{pair}_{measure}_max", real)]
-        fields += [(f"{pair}_first_split_step", integer), (f"{pair}_outcome_agree", flag),
-                   (f"{pair}_events_agree", flag)]
-        fields += [(f"{pair}_{measure}_hav", pa.list_(real)) for measure in HAV_MEASURES]
+        fields += _pair_fields(pair)
+    fields += [("perturbation", real)]
+    for sim in SIMULATORS:
+        fields += [(f"outcome_{sim}_perturbed", string), (f"steps_{sim}_perturbed", integer)]
+        fields += [(f"{sim}_perturbed_{event}_events", integer) for event in EVENTS]
+    for pair in CEILING_PAIRS:
+        fields += _pair_fields(pair)
     return pa.schema(fields)
+
+
+def _pair_fields(pair: str) -> list[tuple[str, pa.DataType]]:
+    real, flag = pa.float64(), pa.bool_()
+    fields = [(f"{pair}_{measure}_{stat}", real) for measure in MEASURES for stat in ("median", "max")]
+    fields += [(f"{pair}_first_split_step", pa.int64()), (f"{pair}_outcome_agree", flag),
+               (f"{pair}_events_agree", flag)]
+    return fields + [(f"{pair}_{measure}_hav", pa.list_(real)) for measure in HAV_MEASURES]
 
 
 SCHEMA = _schema()
 """Every part of a validation study has exactly this schema (error rows hold nulls)."""
+
+ADDED_COLUMNS = frozenset(name for name in SCHEMA.names if "perturb" in name)
+"""Columns added after studies were made: a part written before them still loads, with them null."""
 
 
 # --- the physical parameters of the validity map ----------------------------------------------------------------
@@ -246,6 +281,7 @@ class ValidationTask:
     parameter: str | None = None
     value: float | None = None
     n_goals: int = 2
+    perturbation: float = 0.0
 
     @property
     def run_id(self) -> str:
@@ -282,11 +318,20 @@ def execute_validation(task: ValidationTask) -> dict[str, Any]:
         params = ControllerParams.from_dict(controller_variant(task.params, task.parameter, task.value))
         physics = PhysicsParams(**physics_settings(task.parameter, task.value))
         specs = [vehicle_variant(preset(hav.preset), task.parameter, task.value) for hav in scenario.havs]
-        result = compare.compare(scenario, params, RunParams(max_steps=task.max_steps), physics, context_hav=None,
-                                 specs=specs)
+        run = RunParams(max_steps=task.max_steps)
+        result = compare.compare(scenario, params, run, physics, context_hav=None, specs=specs)
+        ceiling = None
+        if task.perturbation > 0:
+            moved = perturb_start(scenario, task.perturbation, np.random.default_rng([task.seed, PERTURBATION_STREAM]),
+                                  PERTURBED_HAV)
+            ceiling = compare.compare(moved, params, run, physics, context_hav=None, specs=specs)
     except Exception as error:  # a failing run is data, not a reason to stop the study
         return {**error_row(task, error, time.perf_counter() - started), **_identity(task)}
-    return comparison_row(task, result, time.perf_counter() - started)
+    row = comparison_row(task, result, time.perf_counter() - started)
+    if ceiling is not None:
+        row |= ceiling_columns(result, ceiling, compare.SplitRule.of(params.grid))
+        row["wall_time_s"] = float(time.perf_counter() - started)
+    return row
 
 
 def _identity(task: ValidationTask) -> dict[str, Any]:
@@ -296,7 +341,8 @@ def _identity(task: ValidationTask) -> dict[str, Any]:
     return {"run_id": task.run_id, "study": task.study, "cell": task.cell, "n_havs": task.n_havs,
             "density": float(task.density), "parameter": task.parameter,
             "value": None if task.value is None else float(task.value), "value_label": label, "seed": task.seed,
-            "max_steps": task.max_steps, "preset": task.preset, "vehicle_presets": list(task.vehicle_presets)}
+            "max_steps": task.max_steps, "preset": task.preset, "vehicle_presets": list(task.vehicle_presets),
+            "perturbation": float(task.perturbation)}
 
 
 def max_lateral_acceleration(trace: dict[str, Any], scenario) -> float | None:
@@ -331,17 +377,41 @@ def comparison_row(task: ValidationTask, result, wall_time_s: float) -> dict[str
         row[f"{name}_max_lateral_acceleration"] = max_lateral_acceleration(result.runs[name].trace, result.scenario)
     per_pair = result.per_pair
     for pair in PAIRS:
-        group = per_pair[per_pair["pair"] == pair]
-        for measure in MEASURES:
-            column = measure + ("_s" if measure == "arrival_delay" else "_m")
-            row[f"{pair}_{measure}_median"], row[f"{pair}_{measure}_max"] = _finite_median_max(group[column])
-        split = [int(s) for s in group["split_step"] if s >= 0]
-        row[f"{pair}_first_split_step"] = min(split) if split else -1
         a, b = registry.PAIRS[PAIRS.index(pair)]
-        row[f"{pair}_outcome_agree"] = outcomes[a] == outcomes[b]
-        row[f"{pair}_events_agree"] = bool(group["events_agree"].all())
-        for measure in HAV_MEASURES:
-            row[f"{pair}_{measure}_hav"] = [_none_if_nan(v) for v in group[f"{measure}_m"]]
+        row |= _pair_columns(pair, per_pair[per_pair["pair"] == pair], outcomes[a] == outcomes[b])
+    return row
+
+
+def _pair_columns(pair: str, group, outcome_agree: bool) -> dict[str, Any]:
+    """A pair's columns of a row from its per-HAV rows (`per_pair`'s) and whether the two outcomes agree."""
+    row: dict[str, Any] = {}
+    for measure in MEASURES:
+        column = measure + ("_s" if measure == "arrival_delay" else "_m")
+        row[f"{pair}_{measure}_median"], row[f"{pair}_{measure}_max"] = _finite_median_max(group[column])
+    split = [int(s) for s in group["split_step"] if s >= 0]
+    row[f"{pair}_first_split_step"] = min(split) if split else -1
+    row[f"{pair}_outcome_agree"] = bool(outcome_agree)
+    row[f"{pair}_events_agree"] = bool(group["events_agree"].all())
+    for measure in HAV_MEASURES:
+        row[f"{pair}_{measure}_hav"] = [_none_if_nan(v) for v in group[f"{measure}_m"]]
+    return row
+
+
+def ceiling_columns(result, ceiling, rule) -> dict[str, Any]:
+    """The chaos ceiling's columns: each simulator's run from the moved start (`ceiling`, a Comparison) and its pair
+    measures against the same simulator's run in `result`."""
+    from pj_mujoco.harness import compare
+
+    row: dict[str, Any] = {}
+    for sim in SIMULATORS:
+        summary, outcome = ceiling.runs[sim].summary, ceiling.outcome(sim).value
+        row[f"outcome_{sim}_perturbed"], row[f"steps_{sim}_perturbed"] = outcome, int(summary["steps"])
+        for kind in SAFETY_EVENTS:
+            row[f"{sim}_perturbed_{kind}_events"] = int(summary[kind.summary_key])
+        names = (sim, f"{sim}_perturbed")
+        group = compare.measure_two_runs(result.scenario, result.runs[sim], ceiling.runs[sim], names,
+                                         result.runs[sim].summary["dt"], (result.outcome(sim), outcome), rule)
+        row |= _pair_columns(f"{sim}_perturbed", group, result.outcome(sim).value == outcome)
     return row
 
 
@@ -360,6 +430,8 @@ class ValidationStudy:
                         with a one-wheelbase lookahead, what `pj compare` runs: the literal baseline puts a
                         1.8 m tractor into a steering limit cycle) and physical (ours, opt-in)
     vehicle_presets     the vehicles a fleet is drawn from
+    perturbation   ε [m] how far HAV 0's start moves for the chaos ceiling (module docstring): 1 cm, about the
+                        actuated twin's own model error before the split (docs/validation.md); 0 = no ceiling
     """
 
     sizes: tuple[int, ...] = (1, 2, 3)
@@ -370,6 +442,7 @@ class ValidationStudy:
     vehicle_presets: tuple[str, ...] = ("baggage-1cart", "baggage-2cart", "baggage-3cart", "baggage-4cart")
     validity_sizes: tuple[int, ...] = (1,)
     validity_runs: int = 20
+    perturbation: float = 0.01
 
 
 VALIDATION = ValidationStudy()
@@ -395,8 +468,10 @@ class ValidationDesign:
     seed_base: int = 0
     n_goals: int = 2
     world: str = "plane"
+    perturbation: float = 0.0
 
     schema = SCHEMA
+    added_columns = ADDED_COLUMNS
     outcomes = VALIDATION_OUTCOMES
     execute = staticmethod(execute_validation)
 
@@ -432,6 +507,10 @@ class ValidationDesign:
                 raise ValueError(f"--values lists a value twice: {self.values}")
         elif self.parameter is not None or self.values:
             raise ValueError("--parameter and --values belong to `pj study validity`")
+        if not (isinstance(self.perturbation, int | float) and not isinstance(self.perturbation, bool)
+                and 0 <= self.perturbation <= MAX_PERTURBATION):
+            raise ValueError(f"--perturb must be a distance in [0, {MAX_PERTURBATION:g}] m (0: no ceiling); "
+                             f"got {self.perturbation!r}")
         n_cells = len(self.sizes) * len(self.densities) * len(self.params) * max(1, len(self.values))
         _check_runs(n_cells, self.runs, self.seed_base, self.max_steps)
         self._check_controllers()
@@ -457,6 +536,8 @@ class ValidationDesign:
         data = dataclasses.asdict(self)
         data.pop("runs")
         data.pop("study")
+        if not data["perturbation"]:
+            data.pop("perturbation")  # as studies made before the ceiling recorded it
         return data
 
     def cells(self) -> list[tuple[int, float, str, float | None]]:
@@ -474,7 +555,8 @@ class ValidationDesign:
         (the same scenarios for every controller preset and value)."""
         return [ValidationTask(self.study, self.cell_name(n, d, name, v), n, d, self.seed_base + k, self.max_steps,
                                self.params[name], preset=name, vehicle_presets=tuple(self.vehicle_presets),
-                               parameter=self.parameter, value=v, n_goals=self.n_goals)
+                               parameter=self.parameter, value=v, n_goals=self.n_goals,
+                               perturbation=self.perturbation)
                 for k in range(self.runs) for n, d, name, v in self.cells()]
 
 
@@ -482,7 +564,7 @@ def validation_design(study: str = "validate", *, sizes=VALIDATION.sizes, densit
                       runs: int = VALIDATION.runs, max_steps: int = VALIDATION.max_steps,
                       controller_presets=VALIDATION.controller_presets, vehicle_presets=VALIDATION.vehicle_presets,
                       parameter: str | None = None, values=(), seed_base: int = 0,
-                      world: str = "plane") -> ValidationDesign:
+                      world: str = "plane", perturbation: float = VALIDATION.perturbation) -> ValidationDesign:
     """A validation design with its controller presets resolved (`pj_core.params.load_preset`)."""
     from pj_core.params import load_preset
 
@@ -492,7 +574,7 @@ def validation_design(study: str = "validate", *, sizes=VALIDATION.sizes, densit
     params = {name: load_preset(name).to_dict() for name in controller_presets}
     return ValidationDesign(study, tuple(sizes), tuple(float(d) for d in densities), runs, max_steps, params,
                             tuple(vehicle_presets), parameter, tuple(float(v) for v in values), seed_base,
-                            world=world)
+                            world=world, perturbation=float(perturbation))
 
 
 def design_from_manifest(manifest: dict[str, Any]) -> ValidationDesign:

@@ -540,8 +540,12 @@ def model_sentence(group: pd.DataFrame, spec) -> str:
 # --- the report ----------------------------------------------------------------------------------------
 
 
-def write_validation_report(data, out: Path, figures: bool = True) -> ValidationReport:
-    """Tables and figures of the validation study `data` (`pj_studies.loading.StudyData`) into `out`."""
+def write_validation_report(data, out: Path, figures: bool = True, margin: float | None = None) -> ValidationReport:
+    """Tables and figures of the validation study `data` (`pj_studies.loading.StudyData`) into `out`; margin: the
+    equivalence margin of the transfer verdicts (a share; default `verdicts.MARGIN`, ±5 points)."""
+    from pj_studies import verdicts
+
+    margin = verdicts.MARGIN if margin is None else margin
     runs = data.runs
     files = [out / "runs.parquet"]
     runs.to_parquet(files[0], index=False)
@@ -572,6 +576,18 @@ def write_validation_report(data, out: Path, figures: bool = True) -> Validation
         path = out / f"{name}.csv"
         table.to_csv(path, index=False)
         files.append(path)
+    agreement = verdicts.agreement_table(runs, margin)
+    transfer = verdicts.transfer_table(runs, margin)
+    for name, table in (("agreement", agreement), ("transfer", transfer)):
+        path = out / f"{name}.csv"
+        table.to_csv(path, index=False)
+        files.append(path)
+    perturbation = getattr(design, "perturbation", 0.0)
+    ceiling = (f"the chaos ceiling: each simulator against itself from HAV 0's start moved by {100 * perturbation:g} "
+               "cm" if verdicts.has_ceiling(runs) else "no chaos ceiling (the study ran without --perturb)")
+    sections.append(f"What transfers to physics, and agreement beside the chaos ceiling ({ceiling}; paired by "
+                    f"scenario, Newcombe intervals, margin ±{100 * margin:g} points):\n"
+                    + "\n".join(verdicts.sentences(agreement, transfer, perturbation)))
     sections.append("Outcome confusion (count (share of the preset's runs [95 % Wilson interval])):\n"
                     + format_confusion(confusion, runs))
     sections.append("Safety events (runs with at least one; shares with 95 % Wilson intervals):\n"
@@ -601,7 +617,8 @@ def write_validation_report(data, out: Path, figures: bool = True) -> Validation
                         + shown.to_string(index=False, float_format=lambda v: f"{v:.3g}")
                         + "\n" + "\n".join(trust_sentences(validity, parameter)))
     if figures:
-        drawn = [("confusion.png", confusion_figure(confusion, runs)), ("divergence.png", divergence_figure(havs))]
+        drawn = [("confusion.png", confusion_figure(confusion, runs)), ("divergence.png", divergence_figure(havs)),
+                 ("transfer.png", verdicts.forest_figure(transfer))]
         if validity is not None:
             drawn.append(("validity.png", validity_figure(validity, data.design.parameter)))
         for name, fig in drawn:
@@ -609,4 +626,4 @@ def write_validation_report(data, out: Path, figures: bool = True) -> Validation
             fig.savefig(path)
             files.append(path)
     return ValidationReport("\n\n".join(sections), files, confusion, events, divergence, validity,
-                            {"sizes": sizes, "havs": havs})
+                            {"sizes": sizes, "havs": havs, "agreement": agreement, "transfer": transfer})

@@ -321,3 +321,29 @@ def test_the_compiled_command_ramp_is_the_shapers_step_loop(monkeypatch):
         for state in ("speed", "phi", "phi_rate"):
             np.testing.assert_array_equal(getattr(shapers["compiled"][1], state), getattr(shapers["numpy"][1], state))
     assert limited_seen and unlimited_seen
+
+
+def _field_paths(cls, prefix=""):
+    import dataclasses
+
+    paths = []
+    for item in dataclasses.fields(cls):
+        default = item.default if item.default is not dataclasses.MISSING else (
+            item.default_factory() if item.default_factory is not dataclasses.MISSING else None)
+        if dataclasses.is_dataclass(default):
+            paths += _field_paths(type(default), f"{prefix}{item.name}.")
+        else:
+            paths.append(prefix + item.name)
+    return paths
+
+
+def test_every_parameter_of_the_papers_controller_is_read_by_the_compiled_step():
+    """A behavior's new parameter must reach the kernels (by field path) or be read through the controller:
+    otherwise the compiled step would silently ignore it."""
+    from pj_core.params import ControllerParams
+    from pj_kernels import compiled, kernels
+
+    paper = {path for path in _field_paths(ControllerParams) if path != "physical"}
+    known = set(kernels.CONFIG_PARAMETERS) | set(compiled.READ_THROUGH_THE_CONTROLLER)
+    assert paper == known, f"not read by the compiled step: {sorted(paper - known)}; unknown: {sorted(known - paper)}"
+    assert len(kernels.CONFIG) == kernels.CONFIG_SIZE == len(set(kernels.CONFIG))

@@ -171,9 +171,13 @@ def one_tug():
 
 def test_a_lone_tug_driving_to_two_goals_follows_the_actuated_twin_over_the_whole_run(one_tug):
     row = one_tug.per_pair.iloc[0]
-    assert row.pair == "actuated_physics" and row.split_step == -1  # alone: no evasive decision splits them
+    a, b = (compare._view(one_tug.runs[name], 1).tracks[0] for name in ("actuated", "physics"))
+    # Alone, no evasion, arrival, goal or speed decision splits them over the whole run (the steering may jump a bin
+    # where the twin's and the physics' states differ by centimetres: the split rule counts that, this does not).
+    assert row.pair == "actuated_physics" and compare.decision_split(a, b, compare.DECISIONS_BEFORE_STEERING) is None
     # Half the 1 m arrival tolerance, over ~90 m of driving (measured 0.19 m).
-    assert row.max_error_before_split_m <= 0.5
+    n = min(len(a.path), len(b.path))
+    assert np.hypot(*(a.path[:n] - b.path[:n]).T).max() <= 0.5
     arrival = one_tug.physics.summary["steps"] * PARAMS.dt  # the run ends at the second arrival
     assert abs(row.arrival_delay_s) <= 0.02 * arrival  # measured 0.05 s of 26.8 s
     assert one_tug.outcomes() == {"actuated": "success", "physics": "success"}
@@ -224,13 +228,17 @@ def test_a_preset_that_sets_its_own_jackknife_check_gets_no_exemption():
         check_consistency(ControllerParams().replace("jackknife", physical_like), [vehicle_preset("baggage-2cart")])
 
 
+def track(evading=(0, 0, 0, 0, 0), arrived=(0, 0, 0, 0, 0), goal=(0, 0, 0, 0, 0), speed=(4, 4, 4, 4, 4),
+          steering=(0, 0, 0, 0, 0), replanned=(0, 0, 0, 0, 0)):
+    """A hand-made track of one HAV: its decisions per control step (the last row is the final state)."""
+    n = len(evading)
+    return compare._Track(np.zeros((n, 2)), np.zeros(n), np.array(evading, bool), np.array(arrived, bool),
+                          np.array(goal), np.array(speed, float), np.array(steering, float),
+                          np.array(replanned, bool), {}, [])
+
+
 def test_the_split_is_the_first_step_whose_decisions_differ_in_evasion_arrival_goal_or_speed():
     decision_split = compare.decision_split
-
-    def track(evading=(0, 0, 0, 0, 0), arrived=(0, 0, 0, 0, 0), goal=(0, 0, 0, 0, 0), speed=(4, 4, 4, 4, 4)):
-        n = len(evading)
-        return compare._Track(np.zeros((n, 2)), np.zeros(n), np.array(evading, bool), np.array(arrived, bool),
-                      np.array(goal), np.array(speed, float), {}, [])
 
     same = track()
     assert decision_split(same, track()) is None
@@ -238,5 +246,24 @@ def test_the_split_is_the_first_step_whose_decisions_differ_in_evasion_arrival_g
     assert decision_split(same, track(arrived=(0, 1, 1, 1, 1))) == 1
     assert decision_split(same, track(goal=(0, 0, 0, 1, 1))) == 3
     assert decision_split(same, track(speed=(4, 4, 4, 3, 3))) == 3
-    assert decision_split(same, track(speed=(4, 4 + 1e-9, 4, 4, 4))) is None  # within SPEED_SPLIT
+    assert decision_split(same, track(speed=(4, 4 + 1e-9, 4, 4, 4))) is None  # within SplitRule.speed
     assert decision_split(same, track(evading=(0, 0, 0, 0, 1))) is None  # the last row is the final state
+
+
+def test_a_steering_bin_jump_alone_splits_two_runs_and_pure_pursuit_noise_does_not():
+    """Two traces that differ only by the steering: a jump of the context map's argmax to another bin splits them,
+    a steering that moves continuously by less than the threshold does not, and the old rule saw neither."""
+    rule = compare.SplitRule()
+    noise = rule.steering / 2
+    jump = (0.02, 0.02, 0.87, 0.87, 0.87)  # the review's case: 0.02 against 0.87 rad
+    assert compare.decision_split(track(steering=(0.02,) * 5), track(steering=jump)) == 2
+    assert compare.decision_split(track(steering=(0.02,) * 5), track(steering=(0.02, 0.02 + noise, 0.02, 0, 0))) is None
+    assert compare.decision_split(track(steering=(0.02,) * 5), track(steering=jump),
+                                  compare.DECISIONS_BEFORE_STEERING) is None
+
+
+def test_a_replan_in_one_run_and_not_the_other_splits_them():
+    assert compare.decision_split(track(replanned=(1, 0, 0, 0, 0)), track(replanned=(1, 0, 0, 1, 0))) == 3
+    assert compare.decision_split(track(replanned=(1, 0, 0, 1, 0)), track(replanned=(1, 0, 0, 1, 0))) is None
+    assert compare.decision_split(track(replanned=(1, 0, 0, 0, 0)), track(replanned=(1, 0, 0, 1, 0)),
+                                  compare.DECISIONS_BEFORE_STEERING) is None

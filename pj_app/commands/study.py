@@ -106,6 +106,9 @@ def register(subparsers) -> None:
                          help="vehicle presets a fleet is drawn from (default %(default)s)")
         sub.add_argument("--world", default="plane",
                          help="world (plane only: the physics scene has no torus)")
+        sub.add_argument("--perturb", type=float, default=VALIDATION.perturbation, metavar="EPS",
+                         help="the chaos ceiling: every simulator runs each fleet once more with HAV 0's start moved "
+                              "by EPS [m] in a seeded random direction (default %(default)s; 0: no ceiling)")
     validity.add_argument("--parameter", required=True, metavar="NAME",
                           help=f"the physical parameter: {', '.join(VALIDITY_PARAMETERS)}")
     validity.add_argument("--values", default=None,
@@ -163,7 +166,7 @@ def build_validation_design(args):
         densities=studies.parse_list(args.densities, float, "--densities"), runs=args.runs,
         max_steps=args.max_steps, controller_presets=studies.parse_list(args.presets, str, "--presets"),
         vehicle_presets=studies.parse_list(args.vehicles, str, "--vehicles"), parameter=parameter, values=values,
-        seed_base=args.seed_base, world=args.world)
+        seed_base=args.seed_base, world=args.world, perturbation=args.perturb)
 
 
 def run_command(args) -> int:

@@ -41,7 +41,7 @@ import pj_kernels
 from pj_core import divergence
 from pj_core.clocks import Clocks
 from pj_core.events import SAFETY_EVENTS, Event, EventKind, Outcome
-from pj_core.params import ControllerParams
+from pj_core.params import ControllerParams, GridParams
 from pj_core.protocol import ControllerSpec
 from pj_core.run import RunParams, RunResult
 from pj_core.scenario import Scenario
@@ -146,7 +146,7 @@ def _event_kinds(events: Sequence[Event], hav: int) -> list[tuple[str, int | Non
 @dataclass(frozen=True)
 class _Track:
     """One HAV in one run: path (K, 2), headings (K,), the discrete decisions per step (evading, arrived, goal
-    index, speed command v [m/s]), arrivals, safety events."""
+    index, speed command v [m/s], steering command φ [rad], a new path planned), arrivals, safety events."""
 
     path: np.ndarray
     heading: np.ndarray
@@ -154,29 +154,79 @@ class _Track:
     arrived: np.ndarray
     goal: np.ndarray
     speed: np.ndarray
+    steering: np.ndarray
+    replanned: np.ndarray
     arrivals: dict[int, int]
     events: list[Event]
 
 
 def _track(result: RunResult, hav: int) -> _Track:
     rows = _per_hav_trace(result.trace, hav)
+    replanned = np.zeros(len(rows["step"]), dtype=bool)
+    steps = [event.step for event in result.events if event.kind is EventKind.REPLAN and event.hav == hav]
+    replanned[[step for step in steps if step < len(replanned)]] = True
     return _Track(np.column_stack([rows["x"], rows["y"]]), rows["theta_0"], rows["evading"], rows["arrived"],
-                  rows["goal"], rows["v"], _arrivals(result, hav), _safety_events(result, hav))
+                  rows["goal"], rows["v"], rows["phi"], replanned, _arrivals(result, hav), _safety_events(result, hav))
 
 
-SPEED_SPLIT = 1e-6
-"""[m/s] Speed commands further apart than this are different decisions (the grid's speeds are 1 m/s apart)."""
+STEERING_CELLS = 1.0
+"""How many upsampled steering cells two steering commands may lie apart and still be the same decision: the
+paper's controller executes the argmax of a 20 × 40 upsampled map, so its steering moves in cells of
+2 φ^max / (n_φ^int − 1) (2.56° by default); one cell is pure pursuit steering continuously on slightly different
+states, more is the argmax jumping to another bin (docs/comparison.md, `tools/split_rule.py`, training seeds)."""
 
 
-def decision_split(a: _Track, b: _Track) -> int | None:
+def _steering_threshold(grid: GridParams, cells: float) -> float:
+    """`cells` upsampled steering cells 2 φ^max / (n_φ^int − 1) [rad], plus 1e-9 rad so that a difference of
+    exactly that many cells does not split."""
+    return cells * 2 * grid.phi_max / (grid.n_phi_int - 1) + 1e-9
+
+
+@dataclass(frozen=True)
+class SplitRule:
+    """When two runs of one HAV decide differently (`decision_split`): every discrete decision of the controller.
+
+    speed     [m/s]  speed commands further apart than this (the grid's speeds are 1 m/s apart)
+    steering  [rad]  steering commands further apart than this: the context map's argmax jumped to another of
+                     its bins, not pure pursuit noise (inf: the steering is left out); `SplitRule.of(grid)` sets
+                     it to STEERING_CELLS upsampled cells
+    replans   -      a new Dubins path planned in one run and not in the other
+    """
+
+    speed: float = 1e-6
+    steering: float = _steering_threshold(GridParams(), STEERING_CELLS)
+    replans: bool = True
+
+    @classmethod
+    def of(cls, grid: GridParams, cells: float = STEERING_CELLS) -> SplitRule:
+        """The rule for a controller grid: the steering threshold `cells` upsampled steering cells."""
+        return cls(steering=_steering_threshold(grid, cells))
+
+    def __post_init__(self) -> None:
+        for name in ("speed", "steering"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and value > 0):
+                raise ValueError(f"SplitRule.{name} must be > 0 (inf: left out); got {value!r}")
+
+
+DECISIONS_BEFORE_STEERING = SplitRule(steering=math.inf, replans=False)
+"""The rule before the steering and the replans counted: evading, arrival, goal and speed only (kept to compare
+the before-split errors of both rules, docs/comparison.md)."""
+
+
+def decision_split(a: _Track, b: _Track, rule: SplitRule = SplitRule()) -> int | None:
     """First control step at which the two runs of one HAV decide differently, or None: one evades and the other
-    not, one has arrived (or is on another goal) and the other not, or the speed commands differ by more than
-    SPEED_SPLIT. The steering is left out: pure pursuit steers continuously on slightly different states."""
+    not, one has arrived (or is on another goal) and the other not, the speed commands differ by more than
+    `rule.speed`, the steering commands by more than `rule.steering`, or one replanned and the other not."""
     n = min(len(a.evading), len(b.evading)) - 1  # the last row is the final state, not a decision
     if n <= 0:
         return None
     differs = ((a.evading[:n] != b.evading[:n]) | (a.arrived[:n] != b.arrived[:n]) | (a.goal[:n] != b.goal[:n])
-               | (np.abs(a.speed[:n] - b.speed[:n]) > SPEED_SPLIT))
+               | (np.abs(a.speed[:n] - b.speed[:n]) > rule.speed))
+    if math.isfinite(rule.steering):
+        differs |= np.abs(a.steering[:n] - b.steering[:n]) > rule.steering
+    if rule.replans:
+        differs |= a.replanned[:n] != b.replanned[:n]
     first = np.flatnonzero(differs)
     return int(first[0]) if len(first) else None
 
@@ -209,7 +259,7 @@ def _overshoot(track: _Track, goal_index: int, goals: np.ndarray, ends: dict[int
 
 
 def measure_pair(scenario: Scenario, a: _RunView, b: _RunView, names: tuple[str, str], dt: float,
-                 outcomes: tuple[str, str]) -> tuple[list[dict[str, Any]], pd.DataFrame]:
+                 outcomes: tuple[str, str], rule: SplitRule = SplitRule()) -> tuple[list[dict[str, Any]], pd.DataFrame]:
     """(rows per HAV, time series) of run B against run A."""
     rows, series = [], []
     pair = pair_name(*names)
@@ -219,7 +269,7 @@ def measure_pair(scenario: Scenario, a: _RunView, b: _RunView, names: tuple[str,
         ta, tb = a.tracks[i], b.tracks[i]
         error = divergence.time_aligned_error(ta.path, tb.path)
         heading = divergence.heading_error(ta.heading, tb.heading)
-        first = decision_split(ta, tb)
+        first = decision_split(ta, tb, rule)
         split = len(error) if first is None else max(first, 2)
         shorter, longer = sorted((ta.path, tb.path), key=lambda p: divergence.arc_length(p)[-1])
         common_goals = sorted(set(ta.arrivals) & set(tb.arrivals))
@@ -251,7 +301,17 @@ def measure_pair(scenario: Scenario, a: _RunView, b: _RunView, names: tuple[str,
     return rows, pd.concat(series, ignore_index=True)
 
 
-def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outcomes: dict[str, str]):
+def measure_two_runs(scenario: Scenario, a: RunResult, b: RunResult, names: tuple[str, str], dt: float,
+                     outcomes: tuple[str, str], rule: SplitRule = SplitRule()) -> pd.DataFrame:
+    """The per-HAV rows of run B measured against run A (`per_pair`'s columns), for two runs of one scenario's HAVs
+    that no Comparison holds together (a run against the same simulator's run from a moved start)."""
+    rows, _ = measure_pair(scenario, _view(a, scenario.n_havs), _view(b, scenario.n_havs), names, dt, outcomes,
+                           rule)
+    return pd.DataFrame(rows)
+
+
+def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outcomes: dict[str, str],
+                 rule: SplitRule = SplitRule()):
     """(per_hav, per_pair, divergence) of a set of runs of one scenario."""
     per_hav = []
     goals = scenario.goals
@@ -269,7 +329,7 @@ def measure_runs(scenario: Scenario, runs: dict[str, RunResult], dt: float, outc
     pair_rows, series = [], None
     for a, b in PAIRS:
         if a in runs and b in runs:
-            rows, frame = measure_pair(scenario, views[a], views[b], (a, b), dt, (outcomes[a], outcomes[b]))
+            rows, frame = measure_pair(scenario, views[a], views[b], (a, b), dt, (outcomes[a], outcomes[b]), rule)
             pair_rows += rows
             series = frame if series is None else series.merge(frame, on=["t", "hav"], how="outer")
     series = series.sort_values(["hav", "t"], ignore_index=True) if series is not None else pd.DataFrame()
@@ -302,7 +362,7 @@ def _comparison(scenario: Scenario, params: ControllerParams, physics: PhysicsPa
     runs = {name: finished[name][0] for name in registry.NAMES if name in finished}
     errors = {name: finished[name][1] for name in runs if finished[name][1] is not None}
     outcomes = {name: (Outcome.DIVERGED if name in errors else result.outcome) for name, result in runs.items()}
-    per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes)
+    per_hav, per_pair, series = measure_runs(scenario, runs, params.dt, outcomes, SplitRule.of(params.grid))
     settings = {"acceleration": physics.acceleration, "steering_rate": physics.steering_rate,
                 "timestep": physics.timestep, "controller": "PreventJack" if controller is None else controller.path}
     return Comparison(scenario, runs, per_pair, per_hav, series, errors, settings)
