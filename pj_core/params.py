@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -474,18 +475,25 @@ def _from_dict(cls, data: dict[str, Any], where: str):
     return cls(**kwargs)
 
 
+PAPER_PRESET = "baseline"
+"""The controller preset for the paper's trucks: its baseline, literally (`ControllerParams()`)."""
+VEHICLE_PRESET = "baggage-tractor"
+"""The controller preset for physical vehicle presets (baggage tractors): the baseline with a one-wheelbase
+path-follower lookahead (f_C = 1.0)."""
+
+
 PRESET_DIR = Path(__file__).parent / "data" / "presets"
 
 
 def load_preset(name_or_path: str | Path) -> ControllerParams:
     """Load controller parameters: "baseline", a preset name under pj_core/data/presets, or a JSON file."""
-    if str(name_or_path) == "baseline":
+    if str(name_or_path) == PAPER_PRESET:
         return ControllerParams()
     path = Path(name_or_path)
     if not path.suffix:
         path = PRESET_DIR / f"{name_or_path}.json"
     if not path.is_file():
-        known = sorted(p.stem for p in PRESET_DIR.glob("*.json")) + ["baseline"]
+        known = sorted(p.stem for p in PRESET_DIR.glob("*.json")) + [PAPER_PRESET]
         raise ValueError(f"unknown preset {str(name_or_path)!r}: no file {path}; known presets: {known}")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -497,6 +505,19 @@ def load_preset(name_or_path: str | Path) -> ControllerParams:
         raise ValueError(f"preset file {path} must hold a JSON object; got {type(data).__name__}")
     data.pop("description", None)
     return ControllerParams.from_dict(data)
+
+
+def default_preset(vehicle_presets: Iterable[str | None] = ()) -> str:
+    """The controller preset a command runs when none is named (`--params`): the preset for the vehicles simulated.
+
+    vehicle_presets: each HAV's physical vehicle preset (`HAVTask.preset`), None for a HAV given by its lengths
+    alone; none at all for the paper's random scenarios. The paper's trucks (no vehicle preset: random scenarios,
+    the swarm, Avoid-Jack and parameter studies) get PAPER_PRESET, `baseline`; a scene with any physical vehicle
+    preset (the shipped baggage-tractor scenes, random baggage fleets) gets VEHICLE_PRESET, `baggage-tractor`:
+    the literal baseline's lookahead (f_C = 0.2) puts a 1.8 m tractor into a steering limit cycle in physics
+    (docs/comparison.md, pj_core/data/presets/baggage-tractor.json).
+    """
+    return VEHICLE_PRESET if any(name is not None for name in vehicle_presets) else PAPER_PRESET
 
 
 def save_preset(params: ControllerParams, path: str | Path, description: str = "") -> None:
