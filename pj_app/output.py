@@ -7,6 +7,8 @@
     physics_trace.parquet    the physics scene's trace, same columns
     run.json                 outcomes, event counts per simulator, summaries and events (`Event.to_dict`, replans
                              left out); strict JSON (non-finite numbers are null)
+    config.json              the run, physics and controller parameters, a `--config` file that reruns them
+                             (`pj_app.commands.config`; infinite limits as "inf")
     recording.rrd            the runs side by side for the Rerun viewer (`pj_app.recording`)
 """
 
@@ -23,10 +25,12 @@ from pj_mujoco.harness.compare import Comparison
 
 
 def write_comparison(comparison: Comparison, out: Path, recording: bool = True,
-                     recording_options: dict | None = None) -> dict[str, Path]:
-    """summary.parquet, havs.parquet, {sim}_trace.parquet per simulator, run.json and recording.rrd in `out`.
+                     recording_options: dict | None = None, config: dict | None = None) -> dict[str, Path]:
+    """summary.parquet, havs.parquet, {sim}_trace.parquet per simulator, run.json, config.json (with `config`)
+    and recording.rrd in `out`.
 
     recording_options: keyword arguments of `pj_app.recording.write_comparison_recording` (follow, limit, viewer).
+    config: the comparison's parameters as a --config mapping (`Settings.to_config`).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -50,6 +54,9 @@ def write_comparison(comparison: Comparison, out: Path, recording: bool = True,
            for sim, result in comparison.runs.items() if sim != "twin"},
     }
     paths["run"].write_text(json.dumps(strict_json(record), indent=2, allow_nan=False) + "\n")
+    if config is not None:
+        paths["config"] = out / "config.json"
+        paths["config"].write_text(json.dumps(config, indent=2, allow_nan=False) + "\n")
     if recording:
         from pj_app.recording import write_comparison_recording
 

@@ -102,7 +102,7 @@ class CommandShaper:
     `ActuatorModel` or pj_mujoco's `ActuatorLimits`; the state below is then scalar) or a sequence of
     them, one per vehicle (arrays of shape (H,); the physics scene shapes its whole fleet with one call).
     phi_max [rad] clips φ_ref (scalar or per vehicle). acceleration, deceleration, steering_rate: when
-    given, they replace the limits' own values for every vehicle (the `pj sweep` overrides; an
+    given, they replace the limits' own values for every vehicle (`PhysicsParams`, `pj compare --acceleration`; an
     acceleration override also sets the downward ramp of a vehicle without a deceleration of its own).
     Call `step` every physics step.
 

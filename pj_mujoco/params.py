@@ -1,6 +1,6 @@
 """How the physics side runs: the physics scene's parameters and the comparison's judge (no MuJoCo import).
 
-Every default of the physics side is stated here once; `pj compare`, `pj sweep`, `pj mjcf`, the MJCF
+Every default of the physics side is stated here once; `pj compare`, `pj identify`, `pj mjcf`, `pj swept-path`, the MJCF
 generator and the docs read it from here.
 """
 

@@ -413,10 +413,10 @@ class ValidationDesign:
             raise ValueError(f"--sizes: a validation study takes N_H <= {MAX_VALIDATION_HAVS}; got {max(self.sizes)}")
         check_densities(self.densities)
         if not self.params:
-            raise ValueError("--presets is empty; name at least one controller preset, e.g. --presets physical")
+            raise ValueError("--params is empty; name at least one controller preset, e.g. --params physical")
         for name in self.params:
             if not name or "/" in name or any(c.isspace() for c in name):
-                raise ValueError(f"--presets: {name!r} cannot name a cell (no '/', no spaces); give a preset name")
+                raise ValueError(f"--params: {name!r} cannot name a cell (no '/', no spaces); give a preset name")
         if not self.vehicle_presets:
             raise ValueError("--vehicles is empty; name at least one vehicle preset, e.g. baggage-2cart")
         for name in self.vehicle_presets:
@@ -450,7 +450,7 @@ class ValidationDesign:
                 try:
                     check_consistency(params, specs)
                 except ValueError as error:
-                    raise ValueError(f"--presets {name}: {error}") from None
+                    raise ValueError(f"--params {name}: {error}") from None
 
     def identity(self) -> dict[str, Any]:
         """What makes two invocations the same study (everything but `runs`)."""
@@ -488,7 +488,7 @@ def validation_design(study: str = "validate", *, sizes=VALIDATION.sizes, densit
 
     controller_presets = tuple(controller_presets)
     if len(set(controller_presets)) != len(controller_presets):
-        raise ValueError(f"--presets lists a preset twice: {', '.join(controller_presets)}")
+        raise ValueError(f"--params lists a preset twice: {', '.join(controller_presets)}")
     params = {name: load_preset(name).to_dict() for name in controller_presets}
     return ValidationDesign(study, tuple(sizes), tuple(float(d) for d in densities), runs, max_steps, params,
                             tuple(vehicle_presets), parameter, tuple(float(v) for v in values), seed_base,

@@ -63,15 +63,15 @@ def test_a_presets_actuator_model_carries_its_shaper_limits_and_its_stored_lags(
 
 
 def test_pj_identify_prints_and_writes_only_where_it_is_told(tmp_path, capsys):
-    assert main(["identify", "--preset", "baggage-2cart"]) == 0
+    assert main(["identify", "--vehicles", "baggage-2cart"]) == 0
     assert "baggage-2cart" in capsys.readouterr().out and not list(tmp_path.iterdir())
     target = tmp_path / "lags.json"
-    assert main(["identify", "--preset", "baggage-2cart", "--write", str(target)]) == 0
+    assert main(["identify", "--vehicles", "baggage-2cart", "--write", str(target)]) == 0
     written = stored_identifications(target)
     assert list(written) == ["baggage-2cart"]
     assert written["baggage-2cart"].speed_lag == pytest.approx(stored_identifications()["baggage-2cart"].speed_lag,
                                                                abs=LAG_TOLERANCE)
-    assert main(["identify", "--preset", "baggage-9cart"]) == 2
+    assert main(["identify", "--vehicles", "baggage-9cart"]) == 2
 
 
 def test_the_drive_limits_the_train_below_what_an_unlimited_ramp_asks_for():

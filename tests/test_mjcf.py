@@ -518,7 +518,7 @@ def _command(*argv: str) -> int:
 
 def test_pj_mjcf_writes_a_fleet_that_loads(tmp_path):
     out = tmp_path / "fleet.xml"
-    argv = ("mjcf", "--preset", "baggage-4cart", "--fleet", "2", "--hitch-offset", "0.4", "--out", str(out))
+    argv = ("mjcf", "--vehicle", "baggage-4cart", "--fleet", "2", "--hitch-offset", "0.4", "--out", str(out))
     assert _command(*argv) == 0
     model = mujoco.MjModel.from_xml_path(str(out))
     assert state.n_vehicles(model) == 2
@@ -533,7 +533,7 @@ def test_pj_mjcf_regenerates_models_into_a_folder(tmp_path):
 def test_pj_mjcf_refuses_an_unknown_preset_naming_the_known_ones():
     with pytest.raises(ValueError, match="known presets: \\['baggage-1cart', 'baggage-2cart', 'baggage-3cart', "
                                          "'baggage-4cart'\\]"):
-        _command("mjcf", "--preset", "tug", "--out", "unused.xml")
+        _command("mjcf", "--vehicle", "tug", "--out", "unused.xml")
 
 
 def test_pj_view_renders_a_png_offscreen_or_fails_in_one_line(tmp_path):

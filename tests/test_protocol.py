@@ -136,10 +136,11 @@ def test_a_class_can_be_given_directly_and_is_built_for_the_scenario():
     assert result.summary["steps"] == 20 and result.summary["havs"][0]["distance"] > 0
 
 
-@pytest.mark.parametrize("command", ["compare", "sweep", "twin"])
+@pytest.mark.parametrize("command", [["compare"], ["compare", "--acceleration", "1,2"], ["twin"]],
+                         ids=["compare", "sweep", "twin"])
 def test_the_command_line_refuses_a_controller_that_does_not_import_before_any_work(command, tmp_path, capsys):
     out = tmp_path / "out"
-    argv = [command, "--controller", "no_such_module:Thing"] + ([] if command == "twin" else ["--out", str(out)])
+    argv = [*command, "--controller", "no_such_module:Thing"] + ([] if command == ["twin"] else ["--out", str(out)])
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "no_such_module:Thing" in err and "does not import" in err

@@ -126,7 +126,7 @@ def test_every_shipped_controller_preset_drives_both_simulators(preset):
 @pytest.mark.parametrize("argv, match", [
     (["compare", "--scenario", "nowhere", "--out", "OUT"], "unknown scenario 'nowhere'"),
     (["compare", "--params", "fast-and-loose", "--out", "OUT"], "unknown preset 'fast-and-loose'"),
-    (["sweep", "--accel", "1,-2", "--out", "OUT"], "--accel"),
+    (["compare", "--acceleration", "1,-2", "--out", "OUT"], "PhysicsParams.acceleration must be > 0"),
 ])
 def test_bad_comparison_input_is_a_one_line_error(tmp_path, capsys, argv, match):
     argv = [str(tmp_path / "out") if a == "OUT" else a for a in argv]

@@ -98,7 +98,7 @@ def test_bad_split_settings_are_refused_naming_the_field(fields, message):
 
 @pytest.mark.parametrize("command, options, message", [
     ("compare", ["--threads", "2"], "PhysicsParams.threads"),
-    ("sweep", ["--threads", "2", "--accel", "1"], "PhysicsParams.threads"),
+    ("compare", ["--threads", "2", "--acceleration", "1,2"], "PhysicsParams.threads"),
     ("compare", ["--workers", "0"], "--workers"),
 ])
 def test_the_cli_refuses_bad_physics_and_worker_settings_by_name(command, options, message, tmp_path, capsys):

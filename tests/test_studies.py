@@ -331,10 +331,10 @@ def test_a_quick_params_study_writes_its_preset_into_its_folder_and_not_into_the
     assert {p.name: p.read_bytes() for p in PRESET_DIR.glob("*.json")} == shipped
 
 
-def test_a_preset_out_that_is_a_folder_is_refused_before_any_run(tmp_path, capsys):
+def test_a_params_out_that_is_a_folder_is_refused_before_any_run(tmp_path, capsys):
     code = main(["study", "params", "--parameters", "grid.n_phi", "--runs", "1", "--havs", "1", "--max-steps", "30",
-                 "--workers", "1", "--no-progress", "--out", str(tmp_path / "p"), "--preset-out", str(tmp_path)])
-    assert code == 2 and "--preset-out" in capsys.readouterr().err
+                 "--workers", "1", "--no-progress", "--out", str(tmp_path / "p"), "--params-out", str(tmp_path)])
+    assert code == 2 and "--params-out" in capsys.readouterr().err
     assert not (tmp_path / "p").exists()
 
 

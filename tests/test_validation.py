@@ -43,7 +43,7 @@ def test_a_fleet_of_one_preset_has_only_that_vehicle():
      "timestep 0.003 s: PhysicsParams.timestep must be a whole fraction of the control step"),
     (["validity", "--parameter", "wheel_shape", "--values", "cube"], "one of sphere, cylinder, ellipsoid"),
     (["validity", "--parameter", "speed_limit", "--values", "6"], "speed_limit must be in [0.5, 4]"),
-    (["validate", "--presets", "physical,physical"], "--presets lists a value twice"),
+    (["validate", "--params", "physical,physical"], "--params lists a value twice"),
     (["validate", "--vehicles", "baggage-9cart"], "unknown vehicle preset 'baggage-9cart'"),
     (["validate", "--sizes", "1,20"], "N_H <= 10"),
 ])
@@ -57,7 +57,7 @@ def test_bad_validation_input_is_one_line_before_any_work(argv, says, tmp_path, 
 
 def test_the_study_runs_each_scenario_in_three_simulators_and_resumes(tmp_path, capsys):
     out = tmp_path / "study"
-    argv = ["study", "validate", "--sizes", "1", "--runs", "2", "--max-steps", "60", "--presets",
+    argv = ["study", "validate", "--sizes", "1", "--runs", "2", "--max-steps", "60", "--params",
             "baggage-tractor", "--vehicles", "baggage-1cart", "--workers", "1", "--no-progress", "--out", str(out)]
     assert main(argv) == 0
     data = load_study(out)
@@ -188,7 +188,7 @@ def test_physics_and_kinematics_sweep_the_same_path_on_the_low_speed_turn(capsys
     for measure in ("off_tracking", "swept_width", "front_swing", "rear_swing"):
         assert table[f"difference_{measure}"].abs().max() < 0.02
     out = tmp_path / "swept.csv"
-    assert main(["swept-path", "--presets", "baggage-1cart", "--out", str(out)]) == 0
+    assert main(["swept-path", "--vehicles", "baggage-1cart", "--out", str(out)]) == 0
     assert "baggage-1cart" in capsys.readouterr().out and out.stat().st_size > 0
 
 
@@ -275,7 +275,7 @@ def test_runs_are_binned_by_the_commanded_lateral_acceleration_over_what_frictio
 def test_a_validity_study_over_the_wheel_shape_runs_the_cylinder_wheels_and_maps_them(tmp_path, capsys):
     out = tmp_path / "shapes"
     assert main(["study", "validity", "--parameter", "wheel_shape", "--values", "sphere,cylinder", "--sizes", "1",
-                 "--runs", "1", "--max-steps", "30", "--presets", "baggage-tractor", "--vehicles", "baggage-1cart",
+                 "--runs", "1", "--max-steps", "30", "--params", "baggage-tractor", "--vehicles", "baggage-1cart",
                  "--workers", "1", "--no-progress", "--out", str(out)]) == 0
     runs = load_study(out).runs.set_index("value_label")
     assert list(runs.index) == ["sphere", "cylinder"] and (runs["parameter"] == "wheel_shape").all()

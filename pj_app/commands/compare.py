@@ -1,15 +1,30 @@
-"""`pj compare`: one scenario in the ideal twin, the actuated twin and MuJoCo, and how far the runs diverge.
+"""`pj compare`: one scenario in the ideal twin, the actuated twin and MuJoCo, and how far the runs diverge; over
+several physics limits, a sweep.
 
     pj compare --scenario three-havs --out out/three-havs
-    pj compare --scenario my_scene.json --accel 2 --out out/mine
+    pj compare --scenario my_scene.json --acceleration 2 --out out/mine
     pj compare --scenario ten-havs --simulators twin,physics --out out/ten
     pj compare --scenario three-havs --out out/three-havs --video out/three-havs/physics.mp4
     pj compare --scenario three-havs --controller pj_core.reference:PathFollowing --out out/reference
+    pj compare --scenario three-havs --config mine.toml --set physics.timestep=0.005 --out out/mine
+    pj compare --scenario ten-havs --acceleration 0.5,1,2,4,inf --out out/sweep              (a sweep)
+    pj compare --scenario three-havs --acceleration 1,4 --steering-rate 0.35,0.61,inf --out out/sweep
 
-Writes summary.parquet (per HAV and pair), havs.parquet, one trace per simulator ({sim}_trace.parquet),
-run.json and recording.rrd into --out, prints the outcomes and the per-pair table, and how to open the
+One comparison writes summary.parquet (per HAV and pair), havs.parquet, one trace per simulator
+({sim}_trace.parquet), run.json, config.json (its run, physics and controller parameters: a --config file that
+reruns it) and recording.rrd into --out, prints the outcomes and the per-pair table, and how to open the
 recording; with --video also a film of the physics run (pj_app/video.py). The measures are explained in
 pj_mujoco/harness/compare.py and docs/comparison.md.
+
+A sweep: where --acceleration, --steering-rate or --timestep lists more than one value, the comparison runs once
+per combination (timestep, then steering rate, then acceleration), the ideal twin once for all of them, every
+other run side by side in --workers processes (the same results as one after the other). One row per setting
+is written as sweep.parquet (after every setting) and printed: outcomes and events per simulator, and per pair
+the median over HAVs of the equal-arc Fréchet distance and of the time-aligned error while both runs still take
+the same decisions (*_before_split), the equal-arc Fréchet and directed Hausdorff distances of the whole runs,
+and the first split step (the paper saw paths grow more similar as the allowed acceleration grows, 5.3).
+
+Parameters: --params, --config, the flags and --set, in that order (pj_app/commands/config.py).
 """
 
 from __future__ import annotations
@@ -19,35 +34,57 @@ import dataclasses
 import math
 
 from pj_app.commands import add_controller_arguments, add_viewer_arguments, controller_spec, default, viewer_from_args
+from pj_app.commands.config import (
+    PRESET_RULE,
+    Bases,
+    add_config_arguments,
+    add_field_flag,
+    add_params_argument,
+    settings_from,
+)
 from pj_mujoco.harness import simulators as registry
 from pj_mujoco.params import COMPARISON_RUN, PhysicsParams
 
+SWEPT = ("timestep", "steering_rate", "acceleration")
+"""The physics fields a list-valued flag sweeps, outermost first."""
 
-def add_physics_arguments(parser) -> None:
-    """Options shared by `pj compare` and `pj sweep`."""
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("compare", help="run a scenario in the twins and in MuJoCo and compare (or sweep)",
+                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scenario", default="three-havs",
-                        help="shipped scenario name (three-havs, ten-havs) or a scenario JSON file")
-    parser.add_argument("--params", default="baggage-tractor",
-                        help="controller preset name or JSON file (default baggage-tractor: the baseline with "
-                             "a one-wheelbase lookahead, see pj_core/data/presets/baggage-tractor.json)")
-    parser.add_argument("--max-steps", type=int, default=COMPARISON_RUN.max_steps,
-                        help="control-step cap (default %(default)s)")
-    parser.add_argument("--timestep", type=float, default=default(PhysicsParams, "timestep"),
-                        help="MuJoCo timestep [s] (default %(default)s)")
+                        help="shipped scenario name (three-havs, ten-havs, crossing-two, one-tug) or a scenario JSON "
+                             "file (default %(default)s)")
     parser.add_argument("--simulators", default=",".join(registry.NAMES),
                         help=f"comma-separated, at least two of {','.join(registry.NAMES)} (default %(default)s)")
-    add_controller_arguments(parser)
     parser.add_argument("--out", required=True, help="output folder")
+    parameters = parser.add_argument_group("parameters (precedence: --params < --config < the flags < --set)")
+    add_params_argument(parameters, PRESET_RULE + "; baggage-tractor for the shipped scenes")
+    add_config_arguments(parser, Bases(run=COMPARISON_RUN, physics=PhysicsParams()), group=parameters)
+    add_field_flag(parser, "run.max_steps", unit="steps", type=int, group=parameters, help="control-step cap",
+                   source="pj_mujoco.params.COMPARISON_RUN")
+    add_field_flag(parser, "physics.acceleration", unit="m/s²", listed=True, group=parameters,
+                   none="the vehicle preset's", note="inf = no limit", help="longitudinal acceleration limit")
+    add_field_flag(parser, "physics.steering_rate", unit="rad/s", listed=True, group=parameters,
+                   none="the vehicle preset's", note="1.05 rad/s ≈ 60°/s; inf = no limit", help="steering-rate limit")
+    add_field_flag(parser, "physics.timestep", unit="s", listed=True, group=parameters, help="MuJoCo timestep")
+    add_field_flag(parser, "physics.split_vehicles", unit="-", group=parameters,
+                   help="physics: one MuJoCo model per vehicle on mujoco.batch (faster on several cores; open loop "
+                        "within 1 mm of the fleet model, not bit-identical)")
+    add_field_flag(parser, "physics.threads", unit="-", type=int, group=parameters,
+                   help="physics threads with --split-vehicles")
+    add_controller_arguments(parser)
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="processes that run the simulators side by side (default: the CPUs available; "
                              "1 = one after the other in this process, with a progress bar per run); the results "
                              "are the same bit for bit")
-    parser.add_argument("--split-vehicles", action="store_true",
-                        help="physics: one MuJoCo model per vehicle on mujoco.batch (faster on several cores; "
-                             "open loop within 1 mm of the fleet model, not bit-identical)")
-    parser.add_argument("--threads", type=int, default=default(PhysicsParams, "threads"),
-                        help="physics threads with --split-vehicles (default %(default)s)")
+    parser.add_argument("--context-hav", type=int, default=0,
+                        help="HAV the recording follows and opens on (every HAV's context maps are recorded)")
+    parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
+    add_video_arguments(parser)
+    add_viewer_arguments(parser)
+    parser.set_defaults(run=run_command)
 
 
 def simulator_pool(workers: int | None, jobs: int):
@@ -69,22 +106,6 @@ def simulator_pool(workers: int | None, jobs: int):
             yield backend.executor
 
     return pool()
-
-
-def register(subparsers) -> None:
-    parser = subparsers.add_parser("compare", help="run a scenario in the twin and in MuJoCo and compare",
-                                   description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_physics_arguments(parser)
-    parser.add_argument("--accel", type=float, default=None,
-                        help="longitudinal acceleration limit [m/s²] (default: the vehicle preset's; inf = none)")
-    parser.add_argument("--steer-rate", type=float, default=None,
-                        help="steering-rate limit [deg/s] (default: the vehicle preset's)")
-    parser.add_argument("--context-hav", type=int, default=0,
-                        help="HAV the recording follows and opens on (every HAV's context maps are recorded)")
-    parser.add_argument("--no-recording", action="store_true", help="skip the Rerun recording")
-    add_video_arguments(parser)
-    add_viewer_arguments(parser)
-    parser.set_defaults(run=run_command)
 
 
 def add_video_arguments(parser) -> None:
@@ -138,7 +159,6 @@ def run_command(args) -> int:
 
     from pj_app import scenarios
     from pj_app.output import write_comparison
-    from pj_core.params import load_preset
     from pj_mujoco.harness import compare
 
     controller = controller_spec(args)
@@ -147,16 +167,15 @@ def run_command(args) -> int:
     if viewer is not None and args.no_recording:
         raise ValueError("--spawn, --connect and --serve show the recording: drop --no-recording")
     scenario = scenarios.find(args.scenario)
+    settings = settings_from(args, [hav.preset for hav in scenario.havs])
+    if settings.sweeps:
+        return run_sweep(args, scenario, settings, simulators, controller, viewer)
     out = Path(args.out)
     check_writable(out)
     if not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
-    steer_rate = None if args.steer_rate is None else math.radians(args.steer_rate)
-    physics = PhysicsParams(timestep=args.timestep, acceleration=args.accel, steering_rate=steer_rate,
-                            split_vehicles=args.split_vehicles, threads=args.threads)
-    run = dataclasses.replace(COMPARISON_RUN, max_steps=args.max_steps)
-    params = load_preset(args.params)
-    if args.video and args.split_vehicles:
+    physics, run, params = settings.physics, settings.run, settings.controller
+    if args.video and physics.split_vehicles:
         raise ValueError("--video films the fleet model (one MuJoCo model of the whole fleet): drop --split-vehicles")
     film = video_recorder(args, scenario, simulators, params.dt)
 
@@ -178,7 +197,7 @@ def run_command(args) -> int:
             film.close()
     paths = write_comparison(result, out, recording=not args.no_recording,
                              recording_options={"follow": args.context_hav, "limit": params.jackknife.limit,
-                                                "viewer": viewer})
+                                                "viewer": viewer}, config=settings.to_config())
     if film is not None:
         paths["video"] = Path(args.video)
     print(format_comparison(result))
@@ -190,6 +209,72 @@ def run_command(args) -> int:
         print(f"\nphysics stopped early: {result.physics_error}")
         return 1
     return 0
+
+
+def sweep_settings(settings) -> list:
+    """The PhysicsParams of a sweep: every combination of the listed values (SWEPT order, the last innermost),
+    each checked when built, before any run."""
+    import itertools
+
+    axes = [settings.sweeps.get(name, (getattr(settings.physics, name),)) for name in SWEPT]
+    return [dataclasses.replace(settings.physics, **dict(zip(SWEPT, values, strict=True)))
+            for values in itertools.product(*axes)]
+
+
+def run_sweep(args, scenario, settings, simulators, controller, viewer) -> int:
+    """The comparison once per setting of the list-valued limits: sweep.parquet and the printed table."""
+    from pathlib import Path
+
+    import pandas as pd
+    from tqdm import tqdm
+
+    from pj_mujoco.harness import compare
+
+    listed = ", ".join(f"--{name.replace('_', '-')}" for name in settings.sweeps)
+    if args.video is not None or viewer is not None:
+        raise ValueError(f"a sweep ({listed} with more than one value) writes a table, not a recording or a video: "
+                         "drop --video, --spawn, --connect and --serve, or give one value")
+    physics = sweep_settings(settings)
+    out = Path(args.out)
+    check_writable(out)
+    run_params = settings.run
+    bars = None if args.no_progress else progress_bars(run_params.max_steps)
+    quiet = True if args.no_progress else None  # None: a bar only on a terminal
+    # The ideal twin once; every other run of every setting is independent: side by side with --workers
+    # (a bar per run only when they run here, one after the other).
+    runs = 1 + len(physics) * len([s for s in simulators if s != "twin"])
+    rows = []
+    with simulator_pool(args.workers, runs) as executor:
+        results = compare.compare_settings(scenario, settings.controller, run_params, physics, context_hav=None,
+                                           simulators=simulators, progress=bars if executor is None else None,
+                                           controller=controller, executor=executor)
+        for setting, result in zip(tqdm(physics, desc="settings", unit="setting", disable=quiet), results,
+                                   strict=True):
+            row = result.run_summary()
+            rate = setting.steering_rate
+            row["steering_rate_deg_s"] = None if rate is None else math.degrees(rate)
+            row["physics_error"] = result.physics_error
+            rows.append(row)
+            pd.DataFrame(rows).to_parquet(out / "sweep.parquet", index=False)  # after every setting: nothing is lost
+    print(format_sweep(pd.DataFrame(rows), simulators))
+    print(f"\nsweep table: {out / 'sweep.parquet'}")
+    return 0
+
+
+def format_sweep(table, simulators) -> str:
+    """The sweep table: the settings, outcomes and events per simulator, then per pair the bias-free measures
+    (medians)."""
+    columns = ["timestep"] if table["timestep"].nunique() > 1 else []
+    columns += ["acceleration", "steering_rate_deg_s"]
+    columns += [f"{sim}_{what}" for sim in simulators for what in ("outcome", "steps", "footprint_events",
+                                                                   "jackknife_events")]
+    pairs = [c.removesuffix("_frechet_before_split_median") for c in table.columns
+             if c.endswith("_frechet_before_split_median")]
+    for pair in pairs:
+        columns += [f"{pair}_{m}" for m in ("first_split_step", "mean_error_before_split_median",
+                                            "frechet_before_split_median", "frechet_median", "hausdorff_median")]
+    shown = table[[c for c in columns if c in table]]
+    return shown.to_string(index=False, float_format=lambda v: f"{v:.2f}")
 
 
 def check_writable(out) -> None:

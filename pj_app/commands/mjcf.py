@@ -7,7 +7,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from pj_app.commands import check_output_file, default
+from pj_app.commands import check_output_file
+from pj_app.commands.config import add_field_flag, from_flags
 from pj_mujoco.params import PhysicsParams
 
 MAX_FLEET = 100
@@ -19,20 +20,19 @@ def register(subparsers) -> None:
         "mjcf",
         help="write a vehicle or fleet model to MJCF XML",
         description="Generate MuJoCo MJCF for an airport baggage tractor with carts (MjSpec). Examples: "
-        "pj mjcf --preset baggage-4cart --out tug4.xml; "
-        "pj mjcf --preset baggage-2cart --fleet 3 --out fleet.xml; "
+        "pj mjcf --vehicle baggage-4cart --out tug4.xml; "
+        "pj mjcf --vehicle baggage-2cart --fleet 3 --out fleet.xml; "
         "pj mjcf --regenerate-models models; "
         "pj mjcf --identify-braking pj_mujoco/model/data/identified_braking.json",
     )
-    parser.add_argument("--preset", default="baggage-2cart",
-                        help="vehicle preset: baggage-2cart (default) or baggage-4cart")
+    parser.add_argument("--vehicle", default="baggage-2cart",
+                        help="vehicle preset: baggage-1cart .. baggage-4cart (default %(default)s)")
     parser.add_argument("--carts", type=int, default=None, help="number of carts (1-5), overrides the preset's")
     parser.add_argument("--hitch-offset", type=float, default=None, metavar="M",
                         help="every hitch this far behind its axle [m] (0 = the kinematic on-axle model)")
     parser.add_argument("--fleet", type=int, default=None, metavar="N",
                         help=f"N vehicles parked side by side instead of one (1..{MAX_FLEET})")
-    parser.add_argument("--timestep", type=float, default=None, metavar="S",
-                        help=f"physics timestep [s] (default {default(PhysicsParams, 'timestep')})")
+    add_field_flag(parser, "physics.timestep", base=PhysicsParams(), unit="s", help="physics timestep")
     parser.add_argument("--out", type=Path, default=None, help="output file (default: print to stdout)")
     parser.add_argument("--force", action="store_true", help="overwrite an existing --out file")
     parser.add_argument("--regenerate-models", type=Path, default=None, metavar="DIR",
@@ -50,8 +50,7 @@ def run_command(args: argparse.Namespace) -> int:
     check_output_file(args.out, "--out", overwrite=args.force)
     if args.fleet is not None and not 1 <= args.fleet <= MAX_FLEET:
         raise ValueError(f"--fleet must be 1..{MAX_FLEET} vehicles; got {args.fleet}")
-    if args.timestep is not None:
-        PhysicsParams(timestep=args.timestep)  # the bounds of the timestep, as one line naming the field
+    timestep = from_flags(args, "physics", PhysicsParams()).timestep  # its bounds: one line naming the field
     if args.regenerate_models is not None:
         from pj_mujoco.model.files import write_models
 
@@ -63,17 +62,16 @@ def run_command(args: argparse.Namespace) -> int:
 
         print(f"wrote {write_identified(args.identify_braking)}")
         return 0
-    spec = preset(args.preset)
+    spec = preset(args.vehicle)
     if args.carts is not None:
         spec = spec.with_carts(args.carts)
     if args.hitch_offset is not None:
         spec = spec.with_hitch_offset(args.hitch_offset)
-    timestep = {} if args.timestep is None else {"timestep": args.timestep}
     if args.fleet is None:
-        model = mjcf.vehicle_spec_model(spec, **timestep)
+        model = mjcf.vehicle_spec_model(spec, timestep=timestep)
     else:
         model = mjcf.fleet_spec(spec, mjcf.side_by_side_poses(args.fleet, spec), name=f"fleet_{args.fleet}",
-                                **timestep)
+                                timestep=timestep)
     xml = model.to_xml()
     if args.out is None:
         sys.stdout.write(xml)

@@ -2,7 +2,7 @@
 
     pj study swarm --sizes 2,3,5,7,10,20 --densities 0.05,0.10,0.15,0.20,0.25 --runs 500 --out DIR
     pj study avoid-jack --runs 2500 --density 0.12 --out DIR
-    pj study params --out DIR [--preset-out pj_core/data/presets/tuned.json]
+    pj study params --out DIR [--params-out pj_core/data/presets/tuned.json]
     pj study swarm --runs 20 --out DIR --workers 2            (a quick look; more --runs later extends it)
     pj study swarm --out DIR --scheduler tcp://host:8786      (a Dask cluster; or --scheduler local)
     pj study validate --sizes 1,2,3 --runs 50 --out DIR       (random baggage fleets in the ideal twin, the
@@ -10,8 +10,11 @@
     pj study validity --parameter friction --values 0.2,0.4,0.8 --runs 20 --out DIR
                                                              (the same over one physical parameter)
 
+    pj study swarm --params tuned --set controller.evade.weight=3 --out DIR   (a preset, one field changed)
+
 Every finished run is written at once to DIR/runs/; run the same command again to resume.
-Then `pj report DIR`.
+Then `pj report DIR`. The twin studies (swarm, avoid-jack, params) take --config and --set with the sections
+run (max_steps only) and controller (pj_app/commands/config.py).
 """
 
 from __future__ import annotations
@@ -21,6 +24,9 @@ import sys
 from pathlib import Path
 
 from pj_app.commands import add_controller_arguments, controller_spec, csv, default
+from pj_app.commands.config import PRESET_RULE, Bases, add_config_arguments, add_field_flag, add_params_argument
+from pj_core.params import default_preset
+from pj_core.run import RunParams
 from pj_studies.studies import AVOID_JACK, DEFAULT_PARAMETERS, SWARM, ParamsDesign
 from pj_studies.validation import VALIDATION, VALIDITY_PARAMETERS
 
@@ -45,9 +51,8 @@ def register(subparsers) -> None:
     out.add_argument("--seed-base", type=int, default=0, help="run k of a cell uses seed SEED_BASE + k (default 0)")
     common = argparse.ArgumentParser(add_help=False, parents=[execution])
     run = common.add_argument_group("runs")
-    run.add_argument("--params", default="baseline", metavar="PRESET",
-                     help="controller preset name or JSON file (default baseline; the paper uses its tuned "
-                          "set for swarm and avoid-jack: --params tuned after `pj study params`)")
+    add_params_argument(run, f"{default_preset()}: {PRESET_RULE}; the paper uses its tuned set for swarm and "
+                             "avoid-jack: --params tuned after `pj study params`")
     run.add_argument("--world", choices=("torus", "plane"), default="torus", help="world (default torus)")
     add_controller_arguments(run)
 
@@ -58,7 +63,7 @@ def register(subparsers) -> None:
     swarm.add_argument("--densities", default=csv(SWARM.densities),
                        help="densities rho in (0, 1) (default %(default)s)")
     swarm.add_argument("--runs", type=int, default=SWARM.runs, help="scenarios per cell (default %(default)s)")
-    swarm.add_argument("--max-steps", type=int, default=SWARM.max_steps, help="step cap (default %(default)s)")
+    add_run_parameters(swarm, SWARM.max_steps, "pj_studies.studies.SWARM")
 
     avoid = studies.add_parser("avoid-jack", parents=[common], help="paper 5.4: N_H = 1 and 2 (2 x 2,500 runs)",
                                description="The comparison to Avoid-Jack (paper 5.4): N_H = 1 and 2.")
@@ -66,7 +71,7 @@ def register(subparsers) -> None:
                        help="density rho (the paper does not give it; default %(default)s)")
     avoid.add_argument("--sizes", default=csv(AVOID_JACK.sizes), help="swarm sizes N_H (default %(default)s)")
     avoid.add_argument("--runs", type=int, default=AVOID_JACK.runs, help="scenarios per size (default %(default)s)")
-    avoid.add_argument("--max-steps", type=int, default=AVOID_JACK.max_steps, help="step cap (default %(default)s)")
+    add_run_parameters(avoid, AVOID_JACK.max_steps, "pj_studies.studies.AVOID_JACK")
 
     params = studies.add_parser("params", parents=[common], help="paper 5.2: one parameter at a time (3,700 runs)",
                                 description="The parameter study (paper 5.2): one parameter at a time "
@@ -79,11 +84,11 @@ def register(subparsers) -> None:
                         help="density rho (default %(default)s)")
     params.add_argument("--runs", type=int, default=default(ParamsDesign, "runs"),
                         help="scenarios per parameter set (default %(default)s)")
-    params.add_argument("--max-steps", type=int, default=default(ParamsDesign, "max_steps"),
-                        help="step cap (default %(default)s)")
-    params.add_argument("--preset-out", metavar="FILE.json", type=Path,
-                        help="also install the tuned set as this preset file, e.g. pj_core/data/presets/tuned.json "
-                             "to replace the shipped one (it is always saved as DIR/tuned.json)")
+    add_run_parameters(params, default(ParamsDesign, "max_steps"), "pj_studies.studies.ParamsDesign.max_steps")
+    params.add_argument("--params-out", metavar="FILE.json", type=Path,
+                        help="also install the tuned set as this controller preset file, e.g. "
+                             "pj_core/data/presets/tuned.json to replace the shipped one (it is always saved as "
+                             "DIR/tuned.json)")
     validate = studies.add_parser(
         "validate", parents=[execution], help="random baggage fleets in twin, actuated twin and MuJoCo",
         description="Random fleets of baggage tractors (1-4 carts) on a plane, each run in the ideal twin, the "
@@ -98,10 +103,13 @@ def register(subparsers) -> None:
         sub.add_argument("--densities", default=csv(VALIDATION.densities),
                          help="densities rho in (0, 1): the square starts and goals are drawn in (default %(default)s)")
         sub.add_argument("--runs", type=int, default=runs, help="random fleets per cell (default %(default)s)")
-        sub.add_argument("--max-steps", type=int, default=VALIDATION.max_steps,
-                         help="step cap of every simulator (default %(default)s)")
-        sub.add_argument("--presets", default=csv(VALIDATION.controller_presets),
-                         help="controller presets, each on the same fleets (default %(default)s)")
+        sub.set_defaults(config_bases=Bases(run=RunParams(max_steps=VALIDATION.max_steps), run_fields=("max_steps",)))
+        add_field_flag(sub, "run.max_steps", unit="steps", type=int, help="step cap of every simulator",
+                       source="pj_studies.validation.VALIDATION")
+        sub.add_argument("--params", default=csv(VALIDATION.controller_presets), metavar="PRESETS",
+                         help="controller presets, comma-separated, each on the same fleets (default %(default)s: "
+                              "the preset for baggage tractors, pj_core.params.default_preset, and the physical "
+                              "controller on it)")
         sub.add_argument("--vehicles", default=csv(VALIDATION.vehicle_presets),
                          help="vehicle presets a fleet is drawn from (default %(default)s)")
         sub.add_argument("--world", default="plane",
@@ -115,38 +123,46 @@ def register(subparsers) -> None:
         sub.set_defaults(run=run_command)
 
 
+def add_run_parameters(parser, max_steps: int, source: str) -> None:
+    """--config, --set and --max-steps of a twin study: its runs are judged by RunParams with the study's step cap."""
+    group = parser.add_argument_group("parameters (precedence: --params < --config < --max-steps < --set)")
+    add_config_arguments(parser, Bases(run=RunParams(max_steps=max_steps), run_fields=("max_steps",)), group=group)
+    add_field_flag(parser, "run.max_steps", unit="steps", type=int, group=group, help="step cap", source=source)
+
+
 def build_design(args):
     """The design the command line describes (ValueError for bad input)."""
-    from pj_core.params import load_preset
+    from pj_app.commands.config import settings_from
     from pj_studies import studies
 
     if args.study in ("validate", "validity"):
         return build_validation_design(args)
     controller = controller_spec(args)
-    params = load_preset(args.params)
-    common = {"params": params.to_dict(), "params_name": str(args.params), "world": args.world,
+    settings = settings_from(args)  # the paper's random trucks: no vehicle preset, default_preset() = baseline
+    params, max_steps = settings.controller, settings.run.max_steps
+    common = {"params": params.to_dict(), "params_name": settings.label, "world": args.world,
               "seed_base": args.seed_base, "controller": None if controller is None else controller.to_dict()}
     if args.study == "params" and controller is not None:
         raise ValueError("--controller: the params study tunes PreventJack's parameters; it runs no other controller")
     if args.study == "swarm":
         sizes = studies.parse_list(args.sizes, int, "--sizes")
         densities = studies.parse_list(args.densities, float, "--densities")
-        return studies.swarm_design(sizes, densities, runs=args.runs, max_steps=args.max_steps, **common)
+        return studies.swarm_design(sizes, densities, runs=args.runs, max_steps=max_steps, **common)
     if args.study == "avoid-jack":
         sizes = studies.parse_list(args.sizes, int, "--sizes")
         studies.check_densities((args.density,), "--density")
-        return studies.avoid_jack_design(args.density, runs=args.runs, max_steps=args.max_steps, sizes=sizes,
-                                         **common)
+        return studies.avoid_jack_design(args.density, runs=args.runs, max_steps=max_steps, sizes=sizes, **common)
     parameters = studies.DEFAULT_PARAMETERS if args.parameters is None else \
         studies.parse_list(args.parameters, str, "--parameters")
     studies.check_densities((args.density,), "--density")
-    return studies.params_design(parameters, params, params_name=str(args.params), runs=args.runs,
-                                 n_havs=args.havs, density=args.density, max_steps=args.max_steps,
+    return studies.params_design(parameters, params, params_name=settings.label, runs=args.runs,
+                                 n_havs=args.havs, density=args.density, max_steps=max_steps,
                                  world=args.world, seed_base=args.seed_base)
 
 
 def build_validation_design(args):
     """The validation design (`pj study validate` / `validity`) the command line describes."""
+    from pj_app.commands.config import from_flags
     from pj_studies import studies, validation
 
     parameter, values = None, ()
@@ -161,7 +177,8 @@ def build_validation_design(args):
     return validation.validation_design(
         args.study, sizes=studies.parse_list(args.sizes, int, "--sizes"),
         densities=studies.parse_list(args.densities, float, "--densities"), runs=args.runs,
-        max_steps=args.max_steps, controller_presets=studies.parse_list(args.presets, str, "--presets"),
+        max_steps=from_flags(args, "run").max_steps,
+        controller_presets=studies.parse_list(args.params, str, "--params"),
         vehicle_presets=studies.parse_list(args.vehicles, str, "--vehicles"), parameter=parameter, values=values,
         seed_base=args.seed_base, world=args.world)
 
@@ -173,9 +190,9 @@ def run_command(args) -> int:
     preset_paths = []
     if args.study == "params":
         preset_paths.append(Path(args.out) / "tuned.json")
-        if args.preset_out is not None:
-            check_file_target(args.preset_out, "--preset-out")
-            preset_paths.append(args.preset_out)
+        if args.params_out is not None:
+            check_file_target(args.params_out, "--params-out")
+            preset_paths.append(args.params_out)
     try:
         outcome = run_study(design, args.out, workers=args.workers, scheduler=args.scheduler,
                             scheduler_timeout=args.scheduler_timeout, progress=not args.no_progress,

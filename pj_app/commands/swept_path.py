@@ -1,7 +1,7 @@
 """`pj swept-path`: low-speed off-tracking on a 12.5 m-radius 90° turn, MuJoCo against the kinematic model.
 
     pj swept-path                                    every baggage preset (1-4 carts), printed
-    pj swept-path --presets baggage-4cart --radius 12.5 --out swept.csv
+    pj swept-path --vehicles baggage-4cart --radius 12.5 --out swept.csv
 
 Per vehicle preset: the off-tracking of the last axle, the swept width, the front and rear swing [m] of the
 kinematic model and of MuJoCo (the same Stanley steering on the front axle, the same body geometry), their
@@ -11,10 +11,11 @@ difference, and the steady-state off-tracking of the on-axle chain (pj_mujoco/id
 from __future__ import annotations
 
 import argparse
-import math
 
-from pj_app.commands import check_output_file, default
+from pj_app.commands import check_output_file
+from pj_app.commands.config import add_field_flag, from_flags
 from pj_mujoco.identify.swept_path import TurnParams
+from pj_mujoco.params import PhysicsParams
 
 MEASURES = ("off_tracking", "swept_width", "front_swing", "rear_swing")
 
@@ -22,15 +23,13 @@ MEASURES = ("off_tracking", "swept_width", "front_swing", "rear_swing")
 def register(subparsers) -> None:
     parser = subparsers.add_parser("swept-path", help="low-speed swept path on a 90° turn: physics vs kinematics",
                                    description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--presets", default="baggage-1cart,baggage-2cart,baggage-3cart,baggage-4cart",
-                        help="vehicle presets (default %(default)s)")
-    parser.add_argument("--radius", type=float, default=default(TurnParams, "radius"),
-                        help="radius R of the front-axle path [m] (default %(default)s)")
-    parser.add_argument("--angle", type=float, default=math.degrees(default(TurnParams, "angle")),
-                        help="turn angle [deg] (default %(default)s)")
-    parser.add_argument("--speed", type=float, default=default(TurnParams, "speed"),
-                        help="speed [m/s] (default %(default)s)")
-    parser.add_argument("--timestep", type=float, default=None, help="MuJoCo timestep [s] (default: PhysicsParams')")
+    parser.add_argument("--vehicles", default="baggage-1cart,baggage-2cart,baggage-3cart,baggage-4cart",
+                        help="vehicle presets, comma-separated (default %(default)s)")
+    turn = TurnParams()
+    add_field_flag(parser, "turn.radius", base=turn, unit="m", help="radius R of the front-axle path")
+    add_field_flag(parser, "turn.angle", base=turn, unit="rad", help="turn angle")
+    add_field_flag(parser, "turn.speed", base=turn, unit="m/s", help="cruise speed")
+    add_field_flag(parser, "physics.timestep", base=PhysicsParams(), unit="s", help="MuJoCo timestep")
     parser.add_argument("--parameter", default=None, metavar="NAME",
                         help="a vehicle parameter of the validity map (friction, hitch_offset, payload, wheel_shape): "
                              "the MuJoCo vehicle takes each of --values, the kinematic model keeps the preset")
@@ -42,20 +41,18 @@ def register(subparsers) -> None:
 def run_command(args) -> int:
     from pj_mujoco.identify.swept_path import swept_path_table
     from pj_mujoco.model.vehicle_spec import preset
-    from pj_mujoco.params import PhysicsParams
     from pj_studies.studies import parse_list
 
-    presets = parse_list(args.presets, str, "--presets")
+    presets = parse_list(args.vehicles, str, "--vehicles")
     for name in presets:
         preset(name)
-    params = TurnParams(radius=args.radius, angle=math.radians(args.angle), speed=args.speed)
-    if args.timestep is not None:
-        PhysicsParams(timestep=args.timestep)
+    params = from_flags(args, "turn", TurnParams())
+    timestep = from_flags(args, "physics", PhysicsParams()).timestep
     check_output_file(args.out, "--out")
     if args.parameter is None:
-        table = swept_path_table(presets, params, args.timestep)
+        table = swept_path_table(presets, params, timestep)
     else:
-        table = _over_parameter(presets, params, args)
+        table = _over_parameter(presets, params, timestep, args)
     print(format_table(table))
     if args.out:
         table.to_csv(args.out, index=False)
@@ -63,7 +60,7 @@ def run_command(args) -> int:
     return 0
 
 
-def _over_parameter(presets, params, args):
+def _over_parameter(presets, params, timestep: float, args):
     """The table once per value of a vehicle parameter (validity map), checked before any run."""
     import pandas as pd
 
@@ -81,7 +78,7 @@ def _over_parameter(presets, params, args):
     values = [check_validity_value(args.parameter, v) for v in values]
     tables = []
     for value in values:
-        table = swept_path_table(presets, params, args.timestep,
+        table = swept_path_table(presets, params, timestep,
                                  physical=lambda s, v=value: vehicle_variant(s, args.parameter, v))
         tables.append(table.assign(parameter=args.parameter, value=spec.label(value)))
     return pd.concat(tables, ignore_index=True)

@@ -2,13 +2,15 @@
 
     pj twin --havs 5 --density 0.12 --world torus --seed 7 --max-steps 10000
     pj twin --scenario FILE.json [--json] [--trace trace.parquet]
+    pj twin --config mine.json --set controller.evade.weight=3 --set run.max_steps=2000
+
+Parameters: --params, --config, the flags and --set, in that order (pj_app/commands/config.py).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 from pj_app.commands import (
@@ -16,9 +18,16 @@ from pj_app.commands import (
     add_viewer_arguments,
     check_output_file,
     controller_spec,
-    default,
     step_bar,
     viewer_from_args,
+)
+from pj_app.commands.config import (
+    PRESET_RULE,
+    Bases,
+    add_config_arguments,
+    add_field_flag,
+    add_params_argument,
+    settings_from,
 )
 from pj_core.run import RunParams
 
@@ -32,16 +41,13 @@ def register(subparsers) -> None:
     source.add_argument("--density", type=float, default=0.12, help="density ρ in (0, 1) (default 0.12)")
     source.add_argument("--world", choices=("torus", "plane"), default="torus", help="world (default torus)")
     source.add_argument("--seed", type=int, default=0, help="scenario seed (default 0)")
-    run = parser.add_argument_group("run")
-    run.add_argument("--max-steps", type=int, default=default(RunParams, "max_steps"),
-                     help="step cap, livelock beyond (default %(default)s)")
-    run.add_argument("--params", default="baseline", help="controller preset name or JSON file (default baseline)")
+    run = parser.add_argument_group("run (precedence: --params < --config < the flags < --set)")
+    add_params_argument(run, PRESET_RULE + "; baseline for a random scenario")
+    add_config_arguments(parser, Bases(run=RunParams()), group=run)
+    add_field_flag(parser, "run.max_steps", unit="steps", type=int, group=run, help="step cap, livelock beyond")
+    add_field_flag(parser, "run.arrival_distance", unit="m", group=run, help="arrival tolerance of the rear axle")
+    add_field_flag(parser, "run.arrival_heading", unit="rad", group=run, help="arrival tolerance of the heading")
     add_controller_arguments(run)
-    run.add_argument("--arrival-distance", type=float, default=default(RunParams, "arrival_distance"),
-                     help="arrival tolerance [m] (default %(default)s)")
-    heading = round(math.degrees(default(RunParams, "arrival_heading")), 9)
-    run.add_argument("--arrival-heading", type=float, default=heading,
-                     help="arrival tolerance [deg] (default %(default)s)")
     out = parser.add_argument_group("output")
     out.add_argument("--json", action="store_true", help="print the summary as JSON")
     out.add_argument("--trace", metavar="FILE.parquet", help="write the per-step trace")
@@ -66,7 +72,6 @@ def scenario_arg(args):
 
 def run_command(args) -> int:
     from pj_core.checks import strict_json
-    from pj_core.params import load_preset
     from pj_core.twin import Twin
 
     controller = controller_spec(args)
@@ -76,9 +81,8 @@ def run_command(args) -> int:
     if viewer is not None and not args.rrd:
         raise ValueError("--spawn, --connect and --serve need --rrd FILE (the recording is also written there)")
     scenario = scenario_arg(args)
-    params = load_preset(args.params)
-    run = RunParams(max_steps=args.max_steps, arrival_distance=args.arrival_distance,
-                    arrival_heading=math.radians(args.arrival_heading))
+    settings = settings_from(args, [hav.preset for hav in scenario.havs])
+    params, run = settings.controller, settings.run
     if args.rrd and not 0 <= args.context_hav < len(scenario.havs):
         raise ValueError(f"--context-hav must be a HAV index in [0, {len(scenario.havs) - 1}]; got {args.context_hav}")
     with step_bar(run.max_steps, "twin", disable=args.no_progress) as tick:

@@ -24,7 +24,7 @@ vehicle 0.5 % below its command: 0.4 m after 70 m of driving); without the gain 
 τ_v ≈ 0.17-0.18 s and a 30 times larger residual. The steering servo has τ_φ ≈ 0.07 s after 30 ms, gain 1.
 
 The identified values of the shipped presets are stored in `data/identified_actuators.json` (written by
-`pj identify --preset NAME --write FILE`); `actuator_model(preset_name)` reads them, and
+`pj identify --vehicles NAMES --write FILE`); `actuator_model(preset_name)` reads them, and
 tests/test_identify.py checks that they are still what the model gives.
 """
 
@@ -204,7 +204,7 @@ def write_identifications(path: Path, identifications) -> None:
     for item in identifications:
         values = asdict(item)
         entries[values.pop("preset")] = values
-    document = {"about": "servo lags identified by pj_mujoco.identify.actuators (pj identify --preset NAME "
+    document = {"about": "servo lags identified by pj_mujoco.identify.actuators (pj identify --vehicles NAMES "
                          "--write FILE)",
                 "presets": dict(sorted(entries.items()))}
     path.parent.mkdir(parents=True, exist_ok=True)

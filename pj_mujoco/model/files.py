@@ -171,7 +171,7 @@ hood) is drawn after the same class and enters no physics. More in `docs/physics
 
 ## Measured open loop (MuJoCo, {servo.timestep * 1000:g} ms timestep)
 
-Identified from this model by `pj identify --preset {preset_name}` (`pj_mujoco/model/data/identified_actuators.json`)
+Identified from this model by `pj identify --vehicles {preset_name}` (`pj_mujoco/model/data/identified_actuators.json`)
 and `pj mjcf --identify-braking` (`pj_mujoco/model/data/identified_braking.json`):
 
 {measured}

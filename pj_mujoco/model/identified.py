@@ -2,7 +2,7 @@
 
     data/identified_actuators.json  each preset's servo lags, dead times, gains and drive acceleration
                                     (`Identification`; measured by `pj_mujoco.identify.actuators`, written by
-                                    `pj identify --preset NAME --write FILE`)
+                                    `pj identify --vehicles NAMES --write FILE`)
     data/identified_braking.json    each preset's stop from 4 m/s with and without service brakes
                                     (`BrakingResponse`; measured by `pj_mujoco.identify.braking`, written by
                                     `pj mjcf --identify-braking FILE`)
@@ -93,7 +93,7 @@ def actuator_model(preset_name: str) -> ActuatorModel:
     stored = stored_identifications()
     if preset_name not in stored:
         raise ValueError(f"vehicle preset {preset_name!r} has no identified actuators in {ACTUATORS_FILE.name}; "
-                         f"identified: {sorted(stored)} (pj identify --preset {preset_name} --write FILE)")
+                         f"identified: {sorted(stored)} (pj identify --vehicles {preset_name} --write FILE)")
     return stored[preset_name].model()
 
 
