@@ -311,3 +311,18 @@ def test_a_comparisons_config_json_is_a_config_file_that_gives_its_settings_back
                                                      "--out", "x"]), ["baggage-2cart"])
     assert (again.run, again.physics, again.controller) == (first.run, first.physics, first.controller)
     assert first.physics.acceleration == math.inf
+
+
+def test_the_readmes_config_example_is_a_config_file_pj_reads(tmp_path):
+    import re
+    from pathlib import Path
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text(encoding="utf-8")
+    (example,) = re.findall(r"```toml\n(.*?)```", readme, flags=re.S)
+    config = tmp_path / "mine.toml"
+    config.write_text(example)
+    settings = settings_from(build_parser().parse_args(["compare", "--config", str(config), "--out", "x"]),
+                             ["baggage-2cart"])
+    assert settings.run == dataclasses.replace(COMPARISON_RUN, max_steps=4000)
+    assert settings.physics == PhysicsParams(timestep=0.005, acceleration=math.inf)
+    assert settings.controller == load_preset("baggage-tractor").replace("evade.weight", 3.0)
