@@ -35,10 +35,15 @@ import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pj_core.params import ControllerParams
+    from pj_core.run import RunParams
+    from pj_mujoco.params import PhysicsParams
 
 SECTIONS = ("run", "physics", "controller")
-"""The sections of a config file and of --set, in their order of precedence-free listing."""
+"""The sections of a config file and of --set."""
 
 
 @dataclass(frozen=True)
@@ -50,8 +55,8 @@ class Bases:
     run_fields  the RunParams fields it can set (None: all; a study sets max_steps only)
     """
 
-    run: Any
-    physics: Any = None
+    run: RunParams
+    physics: PhysicsParams | None = None
     run_fields: tuple[str, ...] | None = None
 
     @property
@@ -63,12 +68,10 @@ class Bases:
 class Settings:
     """A command's parameters once every source is applied (`settings_from`)."""
 
-    run: Any
-    """pj_core.run.RunParams"""
-    physics: Any
-    """pj_mujoco.params.PhysicsParams, None for a command that runs no physics"""
-    controller: Any
-    """pj_core.params.ControllerParams"""
+    run: RunParams
+    physics: PhysicsParams | None
+    """None for a command that runs no physics."""
+    controller: ControllerParams
     preset: str
     """The controller preset it started from: --params, the config's controller name, or the default one."""
     changed: tuple[str, ...] = ()
@@ -95,9 +98,11 @@ class Settings:
 
 def add_params_argument(parser, default: str) -> None:
     """--params: the controller preset, a name or a JSON file; `default` says which preset runs without it."""
+    from pj_core.params import PAPER_PRESET, PRESET_DIR
+
+    names = ", ".join([PAPER_PRESET, *sorted(path.stem for path in PRESET_DIR.glob("*.json"))])
     parser.add_argument("--params", default=None, metavar="PRESET",
-                        help=f"controller preset: a name (baseline, baggage-tractor, physical, tuned, paper-eq7) or "
-                             f"a JSON file (default: {default})")
+                        help=f"controller preset: a name ({names}) or a JSON file (default: {default})")
 
 
 PRESET_RULE = ("the preset for the vehicles simulated, pj_core.params.default_preset: the paper's baseline for the "
@@ -239,7 +244,7 @@ def settings_from(args, vehicle_presets=()) -> Settings:
         data = _merge(controller.to_dict(), config["controller"])
     for text, section, name, value in overrides:
         if section == "controller":
-            _check_controller_path(controller, name, text)
+            _check_controller_path(controller, data, name, text)
             data = _merge(controller.to_dict() if data is None else data, _nested(name, value))
             continue
         if section == "physics" and name in sweeps:
@@ -390,18 +395,23 @@ def _typed(base, name: str, value: Any) -> Any:
     return value
 
 
-def _check_controller_path(controller, path: str, text: str) -> None:
-    """Refuse, naming the known fields, a --set controller path that is unknown, a whole section, or under a
-    section the preset leaves out (physical)."""
+def _check_controller_path(controller, data: dict[str, Any] | None, path: str, text: str) -> None:
+    """Refuse, naming the known fields, a --set controller path that is unknown, a whole section, or under an
+    optional section (physical) that neither the preset nor the config's controller mapping gives."""
     from pj_core.params import field_value
 
-    head = path.split(".")[0]
-    if head in {f.name for f in dataclasses.fields(controller)} and getattr(controller, head) is None \
-            and "." in path:
-        raise ValueError(f"--set {text}: the preset has no {head!r} section, so controller.{path} has nothing to set "
-                         f"(a preset with one, e.g. --params physical, or a --config controller mapping sets it)")
+    head, _, rest = path.partition(".")
+    target = controller
+    if head in {f.name for f in dataclasses.fields(controller)} and getattr(controller, head) is None and rest:
+        if not isinstance((data or {}).get(head), dict):
+            raise ValueError(f"--set {text}: the preset has no {head!r} section, so controller.{path} has nothing to "
+                             f"set (a preset with one, e.g. --params physical, or a --config controller mapping "
+                             f"sets it)")
+        section = next(kind for kind in typing.get_args(typing.get_type_hints(type(controller))[head])
+                       if kind is not type(None))
+        target, path = section(), rest  # the config gave the section: its fields are the dataclass's
     try:
-        value = field_value(controller, path)
+        value = field_value(target, path)
     except ValueError as error:
         raise ValueError(f"--set {text}: {error}") from None
     if dataclasses.is_dataclass(value):
