@@ -11,8 +11,8 @@ numpy's BLAS on its default threads and on one thread (what a study's pool worke
     T_serial = Σ_cells runs · S̄(N_H) · c(N_H),   T_K = T_serial / (K · e)
 
 over the grid N_H ∈ {2,3,5,7,10,20} × 5 densities × 500 runs, with S̄ the mean steps per run: measured in
-docs/studies.md's quick look for N_H ≤ 10 (4,153 … 11,265 steps), 16,000 assumed for N_H = 20. K = --workers,
-e = --efficiency (1.9x on 2 idle cores, docs/studies.md). CPU time, not wall time: on a loaded machine the
+docs/results/studies.md's quick look for N_H ≤ 10 (4,153 … 11,265 steps), 16,000 assumed for N_H = 20. K = --workers,
+e = --efficiency (1.9x on 2 idle cores, docs/results/studies.md). CPU time, not wall time: on a loaded machine the
 wall time of one run measures the other jobs; the machine's load is printed. The twin runs the compiled
 kernels where numba is installed, as the studies' workers do (PJ_KERNELS=numpy: the numpy reference).
 """
@@ -35,7 +35,7 @@ GRID_SIZES = (2, 3, 5, 7, 10, 20)
 GRID_DENSITIES = 5
 GRID_RUNS = 500
 MEAN_STEPS = {2: 4153, 3: 6758, 5: 8164, 7: 8958, 10: 11265, 20: 16000}
-"""S̄(N_H) of the swarm grid's quick look (docs/studies.md, 20,000-step cap); N_H = 20 assumed."""
+"""S̄(N_H) of the swarm grid's quick look (docs/results/studies.md, 20,000-step cap); N_H = 20 assumed."""
 
 
 def step_cost(n_havs: int, density: float, seeds: int, steps: int) -> float:

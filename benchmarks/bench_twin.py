@@ -6,7 +6,7 @@
 Each fleet is N_H HAVs with 8 trailers each (l0 = 6 m, lj = 5 m, d_i = 40 m), placed at random on a
 torus of density ρ = 0.12 with the scenario sampler, driving to their first goals. The paper's Python
 simulator ran at 1.95x real time; the testbed's goals are 200x with 10 HAVs, 100x with 20 and 500x with one
-(docs/speed.md).
+(docs/results/speed.md).
 
 Both control paths are timed side by side in one process, interleaved (numpy, compiled, numpy, ...) so
 that a drift in the machine's load hits both alike; each figure is the median of `--repeats` runs. The

@@ -25,7 +25,23 @@ from enum import StrEnum
 from typing import Any
 
 
-class EventKind(StrEnum):
+class _Spelled(StrEnum):
+    """A StrEnum whose value is its spelling in every output, parsed back by `parse`."""
+
+    @classmethod
+    def label(cls) -> str:
+        return cls.__name__
+
+    @classmethod
+    def parse(cls, text: str):
+        """The member spelled `text`; ValueError naming the known spellings."""
+        try:
+            return cls(text)
+        except ValueError:
+            raise ValueError(f"unknown {cls.label()} {text!r}; known: {', '.join(m.value for m in cls)}") from None
+
+
+class EventKind(_Spelled):
     """The kinds of events a run judge books (module docstring); the value is the spelling in every output."""
 
     JACKKNIFE = "jackknife"
@@ -47,12 +63,8 @@ class EventKind(StrEnum):
         return _SUMMARY_KEYS.get(self)
 
     @classmethod
-    def parse(cls, text: str) -> EventKind:
-        """The kind spelled `text`; ValueError naming the known kinds."""
-        try:
-            return cls(text)
-        except ValueError:
-            raise ValueError(f"unknown event kind {text!r}; known: {', '.join(kind.value for kind in cls)}") from None
+    def label(cls) -> str:
+        return "event kind"
 
 
 SAFETY_EVENTS = (EventKind.JACKKNIFE, EventKind.FOOTPRINT, EventKind.CHAIN)
@@ -122,7 +134,7 @@ def hav_label(hav: int, names=None) -> str:
     return f"v{hav} {name}" if name else f"v{hav}"
 
 
-class Outcome(StrEnum):
+class Outcome(_Spelled):
     """How a run ends (module docstring); the value is the spelling in every output."""
 
     SUCCESS = "success"
@@ -132,12 +144,8 @@ class Outcome(StrEnum):
     ERROR = "error"
 
     @classmethod
-    def parse(cls, text: str) -> Outcome:
-        """The outcome spelled `text`; ValueError naming the known outcomes."""
-        try:
-            return cls(text)
-        except ValueError:
-            raise ValueError(f"unknown outcome {text!r}; known: {', '.join(o.value for o in cls)}") from None
+    def label(cls) -> str:
+        return "outcome"
 
 
 JUDGED_OUTCOMES = (Outcome.SUCCESS, Outcome.DEADLOCK, Outcome.LIVELOCK)

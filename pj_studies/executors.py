@@ -9,7 +9,7 @@
 
 Each pool worker runs BLAS and OpenMP on one thread (`one_blas_thread`): the workers already fill the CPUs,
 and OpenBLAS's own threads made the controller's upsampling matmul about 3x dearer in CPU from ~30 HAVs on
-(docs/speed.md). Dask's nanny sets the same variables for its workers (OMP_NUM_THREADS=1 and the like) itself.
+(docs/results/speed.md). Dask's nanny sets the same variables for its workers (OMP_NUM_THREADS=1 and the like) itself.
 Dask is imported only on the Dask paths. `Backend.window()` is how many tasks the runner keeps in flight
 (twice the workers, so none idles); `Backend.recreate()` replaces a process pool that a dead worker broke.
 Pool workers die with their parent: each one watches its parent's pid (`exit_with_parent`), so a SIGKILL

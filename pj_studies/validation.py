@@ -31,7 +31,7 @@ the same scenarios (paired). One row per run (`SCHEMA`):
                   {pair}_events_agree (every HAV has the same kinds of safety events with the same others);
                   per HAV {pair}_frechet_hav, {pair}_hausdorff_hav, {pair}_max_error_before_split_hav
     pairs         twin_physics, actuated_physics, twin_actuated
-    the ceiling   with a perturbation ε > 0 (`--perturb`, ValidationStudy.perturbation) every simulator runs the
+    the ceiling   with a perturbation ε > 0 (`--perturbation`, ValidationStudy.perturbation) every simulator runs the
                   scenario once more with HAV 0's start moved by ε in a direction drawn from the seed
                   (`pj_core.scenario.perturb_start`, rng (seed, PERTURBATION_STREAM)): outcome_{sim}_perturbed,
                   steps_{sim}_perturbed, {sim}_perturbed_{event}_events, and the pair measures of each simulator
@@ -509,7 +509,7 @@ class ValidationDesign:
             raise ValueError("--parameter and --values belong to `pj study validity`")
         if not (isinstance(self.perturbation, int | float) and not isinstance(self.perturbation, bool)
                 and 0 <= self.perturbation <= MAX_PERTURBATION):
-            raise ValueError(f"--perturb must be a distance in [0, {MAX_PERTURBATION:g}] m (0: no ceiling); "
+            raise ValueError(f"--perturbation must be a distance in [0, {MAX_PERTURBATION:g}] m (0: no ceiling); "
                              f"got {self.perturbation!r}")
         n_cells = len(self.sizes) * len(self.densities) * len(self.params) * max(1, len(self.values))
         _check_runs(n_cells, self.runs, self.seed_base, self.max_steps)

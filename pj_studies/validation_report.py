@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from pj_studies.stats import wilson_interval
-from pj_studies.validation import EVENTS, PAIRS, VALIDITY_PARAMETERS
+from pj_studies.validation import EVENTS, PAIRS, SIMULATORS, VALIDITY_PARAMETERS
 
 OUTCOME_ORDER = ("success", "deadlock", "livelock", "diverged")
 """Rows and columns of a confusion matrix (error runs are left out of it)."""
@@ -130,7 +130,7 @@ def event_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
         key = key if isinstance(key, tuple) else (key,)
         n = len(group)
         record = dict(zip(keys, key, strict=True)) | {"runs": n}
-        columns = {f"{sim}_event_runs": any_event(group, sim) for sim in ("twin", "actuated", "physics")}
+        columns = {f"{sim}_event_runs": any_event(group, sim) for sim in SIMULATORS}
         columns["unpredicted_by_twin"] = unpredicted(group, "twin")
         columns["unpredicted_by_actuated"] = unpredicted(group, "actuated")
         for name, mask in columns.items():
@@ -142,7 +142,7 @@ def event_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
             share, low, high = _share(k, n)
             record |= {f"{pair}_agree": k, f"{pair}_agree_share": share, f"{pair}_agree_low": low,
                        f"{pair}_agree_high": high}
-        for sim in ("twin", "actuated", "physics"):
+        for sim in SIMULATORS:
             record[f"{sim}_success_share"] = float((group[f"outcome_{sim}"] == "success").mean())
         records.append(record)
     return pd.DataFrame.from_records(records)
@@ -364,6 +364,22 @@ def validity_table(runs: pd.DataFrame, havs: pd.DataFrame) -> pd.DataFrame:
     table["physics_max_lateral_acceleration_median"] = [lateral.get((p, v), np.nan)
                                                         for p, v in zip(table["preset"], table["value"], strict=True)]
     table = table.merge(model_error_tests(runs), on=["preset", "value"], how="left")
+    from pj_studies import verdicts
+
+    done = finished(runs)
+    if verdicts.has_ceiling(done):  # the chaos ceiling per value: agreement below it is a model limit
+        done = done[done["physics_perturbed_outcome_agree"].notna()]
+        pairs = ["twin_physics", "actuated_physics", "physics_perturbed"]
+
+        def ceiling_only(columns: dict) -> dict:  # the twins' own agreement is in the event table already
+            return {key: item for key, item in columns.items() if key.startswith("physics_perturbed")
+                    or "ceiling" in key or key.endswith("runs_to_decide")}
+
+        ceiling = pd.DataFrame.from_records(
+            [{"preset": preset, "value": value}
+             | ceiling_only(verdicts.agreement_columns(group, pairs, verdicts.MARGIN))
+             for (preset, value), group in done.groupby(["preset", "value"], sort=False)])
+        table = table.merge(ceiling, on=["preset", "value"], how="left")
     return table.sort_values(["preset", "value"], ignore_index=True)
 
 
@@ -505,6 +521,14 @@ def trust_sentences(table: pd.DataFrame, parameter: str) -> list[str]:
                                zip(below["value"], below["twin_physics_agree_share"], below["runs"], strict=True))
             sentences.append(f"{parameter}, {name}: {reference}the twin–physics agreement is significantly below "
                              f"{100 * TRUST_AGREEMENT:.0f} % at {values}")
+        if "twin_ceiling_verdict" in group:
+            limit = group[group["twin_ceiling_verdict"] == "below the ceiling"]
+            chaos = below[below["physics_perturbed_agree_high"] < TRUST_AGREEMENT]
+            sentences[-1] += ("; below physics' own agreement (a model limit) at "
+                              + (", ".join(spec.label(v) for v in limit["value"]) or "no value"))
+            if len(chaos):
+                sentences[-1] += ("; physics agrees with itself less too (chaos, not the model) at "
+                                  + ", ".join(spec.label(v) for v in chaos["value"]))
         sentences[-1] += "; " + model_sentence(group, spec)
     return sentences
 
@@ -584,7 +608,7 @@ def write_validation_report(data, out: Path, figures: bool = True, margin: float
         files.append(path)
     perturbation = getattr(design, "perturbation", 0.0)
     ceiling = (f"the chaos ceiling: each simulator against itself from HAV 0's start moved by {100 * perturbation:g} "
-               "cm" if verdicts.has_ceiling(runs) else "no chaos ceiling (the study ran without --perturb)")
+               "cm" if verdicts.has_ceiling(runs) else "no chaos ceiling (the study ran with --perturbation 0)")
     sections.append(f"What transfers to physics, and agreement beside the chaos ceiling ({ceiling}; paired by "
                     f"scenario, Newcombe intervals, margin ±{100 * margin:g} points):\n"
                     + "\n".join(verdicts.sentences(agreement, transfer, perturbation)))
@@ -609,7 +633,7 @@ def write_validation_report(data, out: Path, figures: bool = True, margin: float
         files.append(path)
         parameter = data.design.parameter
         columns = ["preset", "value", "runs", "twin_physics_agree_share", "actuated_physics_agree_share",
-                   "unpredicted_by_twin_share", "frechet_median_twin_physics", "frechet_median_actuated_physics",
+                   "physics_perturbed_agree_share", "unpredicted_by_twin_share", "frechet_median_twin_physics", "frechet_median_actuated_physics",
                    "physics_max_lateral_acceleration_median"]
         shown = validity[[c for c in columns if c in validity]].copy()
         shown["value"] = shown["value"].map(VALIDITY_PARAMETERS[parameter].label)

@@ -36,7 +36,7 @@ from pj_studies.stats import equivalence, wilson_interval
 from pj_studies.validation import CEILING_PAIRS, EVENTS, SIMULATORS
 
 MARGIN = 0.05
-"""The default equivalence margin: ±5 points of a share (`pj report --margin`)."""
+"""The default equivalence margin, a share: ±5 points (`pj report --margin`)."""
 
 TWINS = ("twin", "actuated")
 """The simulators whose verdicts a user reads against physics."""
@@ -99,22 +99,27 @@ def agreement_table(runs: pd.DataFrame, margin: float = MARGIN) -> pd.DataFrame:
     for preset, n, group in _groups(done):
         if ceiling:
             group = group[group["physics_perturbed_outcome_agree"].notna()]
-        record = {"preset": preset, "n_havs": n, "runs": len(group)}
-        agree = {pair: group[f"{pair}_outcome_agree"].astype(bool).to_numpy() for pair in pairs}
-        for pair in pairs:
-            k, share, low, high = _share(agree[pair])
-            record |= {f"{pair}_agree": k, f"{pair}_agree_share": share, f"{pair}_agree_low": low,
-                       f"{pair}_agree_high": high}
-        if ceiling:
-            for twin in TWINS:
-                result = equivalence(agree[f"{twin}_physics"], agree["physics_perturbed"], margin)
-                columns, verdict = _verdict_columns(f"{twin}_minus_ceiling", result, CEILING_VERDICTS)
-                if verdict is None:
-                    verdict = "above the ceiling" if result.low > 0 else "below the ceiling"
-                record |= columns | {f"{twin}_ceiling_verdict": verdict,
-                                     f"{twin}_runs_to_decide": result.runs_to_decide}
-        records.append(record | {"margin": margin})
+        records.append({"preset": preset, "n_havs": n} | agreement_columns(group, pairs, margin))
     return pd.DataFrame.from_records(records)
+
+
+def agreement_columns(group: pd.DataFrame, pairs, margin: float) -> dict:
+    """One row of `agreement_table` for the runs `group`: each pair's agreement, and with the ceiling among the
+    pairs each twin's agreement against it."""
+    record = {"runs": len(group)}
+    agree = {pair: group[f"{pair}_outcome_agree"].astype(bool).to_numpy() for pair in pairs}
+    for pair in pairs:
+        k, share, low, high = _share(agree[pair])
+        record |= {f"{pair}_agree": k, f"{pair}_agree_share": share, f"{pair}_agree_low": low,
+                   f"{pair}_agree_high": high}
+    if "physics_perturbed" in pairs:
+        for twin in TWINS:
+            result = equivalence(agree[f"{twin}_physics"], agree["physics_perturbed"], margin)
+            columns, verdict = _verdict_columns(f"{twin}_minus_ceiling", result, CEILING_VERDICTS)
+            if verdict is None:
+                verdict = "above the ceiling" if result.low > 0 else "below the ceiling"
+            record |= columns | {f"{twin}_ceiling_verdict": verdict, f"{twin}_runs_to_decide": result.runs_to_decide}
+    return record | {"margin": margin}
 
 
 def transfer_table(runs: pd.DataFrame, margin: float = MARGIN) -> pd.DataFrame:

@@ -1,7 +1,7 @@
 """Open-loop physics of the generated baggage tractors: no controller, commands through the CommandShaper.
 
 Each test states the physical reason for its tolerance. The measured numbers are printed (pytest -s) and
-recorded in docs/physics_model.md.
+recorded in docs/results/physics_model.md.
 """
 
 from __future__ import annotations

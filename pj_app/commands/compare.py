@@ -317,9 +317,9 @@ def format_comparison(result) -> str:
     lines.append("")
     table = result.per_pair[PAIR_COLUMNS].rename(columns=lambda c: c.removesuffix("_m").removesuffix("_s"))
     lines.append(table.to_string(index=False, float_format=lambda v: f"{v:.2f}"))
-    lines.append("(split_step: first control step with a different decision (evading, arrived, goal or speed), -1 "
-                 "none; *_before_split: up to it; frechet: equal arc length; hausdorff: from the shorter path; lengths "
-                 "in m, delay in s)")
+    lines.append("(split_step: first control step with a different decision (evading, arrived, goal, speed, a replan, "
+                 "steering more than one upsampled cell apart), -1 none; *_before_split: up to it; frechet: equal arc "
+                 "length; hausdorff: from the shorter path; lengths in m, delay in s)")
     for sim, run in result.runs.items():
         events = [event for event in run.events if event.kind.is_safety]
         for event in events[:10]:

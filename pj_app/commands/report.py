@@ -20,22 +20,21 @@ def register(subparsers) -> None:
     parser.add_argument("--no-figures", action="store_true", help="write the tables only")
     parser.add_argument("--against", metavar="REF",
                         help="a reference study folder with the same cells and seeds: compare scenario by scenario")
-    parser.add_argument("--margin", type=float, default=None, metavar="POINTS",
-                        help="a validation study's equivalence margin in points of a share (default "
-                             "5: a twin's share transfers when its difference to physics is within ±5 points)")
+    parser.add_argument("--margin", type=float, default=None, metavar="SHARE",
+                        help="a validation study's equivalence margin, as a share (default "
+                             "pj_studies.verdicts.MARGIN = 0.05: a twin's share transfers when its difference to "
+                             "physics is within ±5 points)")
     parser.set_defaults(run=run_command)
 
 
 def run_command(args) -> int:
     from pj_studies.report import write_report
 
-    margin = None
     if args.margin is not None:
         from pj_app.commands import check_range
 
-        check_range(args.margin, "--margin", 0.1, 50.0, "points")
-        margin = args.margin / 100
-    report = write_report(args.dir, args.out, figures=not args.no_figures, margin=margin)
+        check_range(args.margin, "--margin", 0.001, 0.5, "(a share: 0.05 is ±5 points)")
+    report = write_report(args.dir, args.out, figures=not args.no_figures, margin=args.margin)
     print(report.text)
     if args.against:
         from pj_studies.paired import compare_studies, format_paired

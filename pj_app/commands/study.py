@@ -114,7 +114,7 @@ def register(subparsers) -> None:
                          help="vehicle presets a fleet is drawn from (default %(default)s)")
         sub.add_argument("--world", default="plane",
                          help="world (plane only: the physics scene has no torus)")
-        sub.add_argument("--perturb", type=float, default=VALIDATION.perturbation, metavar="EPS",
+        sub.add_argument("--perturbation", type=float, default=VALIDATION.perturbation, metavar="EPS",
                          help="the chaos ceiling: every simulator runs each fleet once more with HAV 0's start moved "
                               "by EPS [m] in a seeded random direction (default %(default)s; 0: no ceiling)")
     validity.add_argument("--parameter", required=True, metavar="NAME",
@@ -183,7 +183,7 @@ def build_validation_design(args):
         max_steps=from_flags(args, "run").max_steps,
         controller_presets=studies.parse_list(args.params, str, "--params"),
         vehicle_presets=studies.parse_list(args.vehicles, str, "--vehicles"), parameter=parameter, values=values,
-        seed_base=args.seed_base, world=args.world, perturbation=args.perturb)
+        seed_base=args.seed_base, world=args.world, perturbation=args.perturbation)
 
 
 def run_command(args) -> int:
