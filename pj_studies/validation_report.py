@@ -633,8 +633,8 @@ def write_validation_report(data, out: Path, figures: bool = True, margin: float
         files.append(path)
         parameter = data.design.parameter
         columns = ["preset", "value", "runs", "twin_physics_agree_share", "actuated_physics_agree_share",
-                   "physics_perturbed_agree_share", "unpredicted_by_twin_share", "frechet_median_twin_physics", "frechet_median_actuated_physics",
-                   "physics_max_lateral_acceleration_median"]
+                   "physics_perturbed_agree_share", "unpredicted_by_twin_share", "frechet_median_twin_physics",
+                   "frechet_median_actuated_physics", "physics_max_lateral_acceleration_median"]
         shown = validity[[c for c in columns if c in validity]].copy()
         shown["value"] = shown["value"].map(VALIDITY_PARAMETERS[parameter].label)
         sections.append(f"Validity map over {parameter} ({VALIDITY_PARAMETERS[parameter].symbol}):\n"
